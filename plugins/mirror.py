@@ -15,26 +15,40 @@ pressure on both sides imposes dp/dn = 0 at the wall, not the hydrostatic
 gradient (PHYSICS.md).  An obstacle's sharp edge (convex as seen from the
 fluid) has no consistent mirror image: the scheme refuses such geometry.
 
-Continuity (``continuity_velocity``): Libersky's images carry their image
-velocity into every sum (``"image"``).  The default ``"wall"`` uses the wall's own
-velocity (0) in the continuity sum, as Adami, Hu & Adams (2012) do for their fixed wall
-particles: with image velocities the lone front particle that first hits the right
-wall of the H/dx = 40 dam break was compressed to |rho/rho0 - 1| = 0.165 (the core
-stops a run at 0.10), with the wall velocity to 0.061.  Mirror images are not fixed,
-though: under free slip they slide with their particles, and with velocity 0 the
-front of a column sliding along the floor sees its images slide behind it (density
-rate 0.10 rho0 U / dx, tests/test_schemes.py).  ``"tangential"`` (the wall surface's
-velocity, midway between particle and image: the particle's tangential velocity under
-free slip; 0 for corner images) removes that error and the H/dx 40 and 80 dam breaks
-then complete, but the thin surge layer then sinks into the floor over and over (35 886 reflections in the H/dx 40 run, against
-630 with the default in one that completes, ``--dt-out 0.02``), P1 stays near 0 (RMS
-against Buchner 0.464, against Lobovsky 0.404 at H/dx 40; 0.448 / 0.373 at 80) and the
-still tank's last-snapshot error is 1.65 % (0.98 %; both inside the 0.6-2.5 % that the
-default's error spans over t* 5-10, README), so it is not the default.  The viscous terms
-keep the image velocity in every case.  Measured defect of ``"wall"``: the still tank is
-acoustically unstable with it (the symmetric horizontal standing wave grows from about 1 %
-at t* 8 to 43 % of rho0 g H by t* 15, the fluid at rest); with ``"image"`` it is stable
-(0.69 % at t* 20) but the H/dx = 40 dam break stops at 0.594 s (README).
+Continuity (``continuity_velocity``, default ``"image"``): Libersky's images carry their
+image velocity into every sum.  ``"wall"`` uses the wall's own velocity (0) in the
+continuity sum, as Adami, Hu & Adams (2012) do for fixed wall particles; it halves the
+compression of a particle running into a wall, but it is not energy-consistent with the
+image's pressure force, and the still tank is acoustically unstable with it (its
+symmetric horizontal standing wave grows from about 1 % at t* 8 to 43 % of rho0 g H by
+t* 15, the fluid at rest; with ``"image"`` and the defaults the error falls to 0.64 %
+at t* 20).  Mirror
+images also slide with their particles under free slip, and with velocity 0 the front
+of a column sliding along the floor sees its images slide behind it (density rate 0.10
+rho0 U / dx, tests/test_schemes.py).  ``"tangential"`` (the wall surface's velocity,
+midway between particle and image) removes that but lets the thin surge layer sink into
+the floor over and over (35 886 reflections in an H/dx 40 run with factor 1) with P1
+near 0.  Both are kept as options; the viscous terms use the image velocity in every
+case.
+
+Wall viscosity (``viscosity_factor``, default 20): the artificial viscosity between a
+fluid particle and its images is alpha times this factor (DualSPHysics's
+ViscoBoundFactor, Dominguez et al. 2022, Comput. Part. Mech. 9:867).  Under free slip
+the velocity difference between a particle and its wall image is normal to the wall, so
+the term brakes the approach to the wall and adds no tangential friction.  Why: with
+factor 1 a lone front particle at the tank's bottom-right corner, its wall and corner
+images closing at twice its speed, is compressed past the core's 10 % guard at the first
+impact (H/dx 40: t = 0.594 s, 1 neighbour, 4 m/s) or compressed and then torn past -10 %
+as it turns up the wall (H/dx 20: 0.613 s with factor 10).
+
+Measured (``sphbc run dambreak --scheme mirror --set scheme.viscosity_factor=F
+[--resolution N]``): factor 5 stops H/dx 40 at 0.596 s; 10 completes 40 but stops H/dx 20;
+20 completes H/dx 20, 40 (also with ``--dt-out 0.02``) and 80 with no particle reflected;
+30 completes 40, and 40 completes H/dx 20 to t = 0.9 s.  P1 at H/dx 40 (onset / first
+maximum / RMS against Buchner): factor 10: 2.560 / 0.396 / 0.358; 20: 2.584 / 0.610 /
+0.371; 30: 2.560 / 1.047 / 0.359 (at H/dx 80 with 20: 2.871 / 0.356 / 0.330).  The still
+tank's last snapshot reads 0.79 % with factor 1 and 0.78 % with 20 (``sphbc run
+hydrostatic --scheme mirror``).
 
 Crossing particles (``reflect_crossing``, default on): the pair force between a
 particle and its own image vanishes as they meet (the kernel gradient is zero
@@ -47,24 +61,18 @@ image: x <- x - 2 d n, v <- its image velocity (free- or no-slip as above).
 The number of such reflections is written as the output attribute
 ``mirror_reflections``.
 
-Known failure (traced with ``studies/trace_divergence.py``): the H/dx = 40 dam break stops
-at t = 0.696 s because a run-up-sheet particle in tension (p* -7 to -17) pulls on its own
-image, reaches the wall, is reflected and expands past -10 % as it separates from its
-image.  The core's ``negative_pressure = "clip-wall"`` removes the pull (that run completes;
-the still tank, where no pressure is negative, is unchanged to the bit) but the H/dx = 80
-run then stops at 0.609 s, compressed at the first impact (README findings).
-
 Crossing restitution (``crossing_restitution`` e, default 1): a reflected particle leaves
 with -e times the normal velocity it crossed with (1 is its image's, the symmetry
 condition; e < 1 an inelastic wall collision, as in the particle-collision wall model of
-Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).  Measured on the dam break: every
+Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).  Measured on the dam break with the
+earlier defaults (``continuity_velocity = wall``, ``viscosity_factor = 1``, under which the
+H/dx 40 run stopped at 0.696 s, a run-up-sheet particle in tension torn from its image): every
 e in {0.25, 0.5, 0.75, 0.9} completes H/dx = 40 (e = 0 stops at 0.961 s), with 41 841 /
 20 189 / 8 348 / 2 777 reflections and a spiky P1 (first maximum 4.65 / 2.51 / 2.12 / 2.84
 against 0.687); at H/dx = 80 e = 0.5 completes (P1 RMS 0.350 against Buchner, 0.271 against
 Lobovsky; e = 1: 0.300 / 0.163) but e = 0.9 stops at 0.537 s, and at H/dx = 20 e = 0.5
 moves the P1 onset to t* 3.263, outside the +-0.25 of the onset test (e = 1: within).
-So e = 1 stays the default; the runs that stop are decided by single particles and any
-perturbation changes which (README findings).
+So e = 1 stays the default (README findings).
 """
 import numpy as np
 
@@ -80,9 +88,10 @@ WALL_IMAGE, CORNER_IMAGE = 1, 2
 class MirrorGhosts:
     """Libersky ghost mirroring (one instance per run)."""
 
-    def __init__(self, slip="free-slip", reflect_crossing=True, continuity_velocity="wall",
-                 crossing_restitution=1.0):
+    def __init__(self, slip="free-slip", reflect_crossing=True, continuity_velocity="image",
+                 crossing_restitution=1.0, viscosity_factor=20.0):
         self.slip = slip
+        self.viscosity_factor = viscosity_factor
         self.crossing_restitution = crossing_restitution
         self.continuity_velocity = continuity_velocity
         self.reflect_crossing = reflect_crossing
@@ -136,7 +145,8 @@ class MirrorGhosts:
             np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
             np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
             f.rho[src], f.p[src], f.m[src], id=f.id[src],
-            kind=np.concatenate([np.full(p[4].size, p[5], np.int8) for p in parts]))
+            kind=np.concatenate([np.full(p[4].size, p[5], np.int8) for p in parts]),
+            alpha_factor=self.viscosity_factor)
         if self.continuity_velocity == "wall":
             self.images.uc = np.zeros(self.images.n)
             self.images.vc = self.images.uc
@@ -188,12 +198,15 @@ class MirrorGhosts:
 PARAMS = {
     "slip": Param("free-slip", "image velocity: free-slip reverses the normal component "
                   "(Libersky 1993), no-slip reverses both", choices=("free-slip", "no-slip")),
-    "continuity_velocity": Param("wall", "image velocity in the continuity sum: image "
+    "continuity_velocity": Param("image", "image velocity in the continuity sum: image "
                                  "(Libersky), wall (the wall's own, 0; Adami et al. 2012) or "
                                  "tangential (the wall surface's, midway between particle and "
                                  "image: the particle's tangential velocity under free slip, 0 "
                                  "under no slip and for corner images)",
                                  choices=("image", "wall", "tangential")),
+    "viscosity_factor": Param(20.0, "multiplies the artificial viscosity alpha between a "
+                              "fluid particle and the images (DualSPHysics's "
+                              "ViscoBoundFactor)", low=0.0, high=1000.0),
     "reflect_crossing": Param(True, "replace a particle found behind a wall after a step by its "
                               "image (the symmetry condition's own answer to crossing)"),
     "crossing_restitution": Param(1.0, "normal velocity a reflected crossing particle leaves "

@@ -100,12 +100,15 @@ def sphbc_boundary_sources(sim):
     exactly as fluid neighbours do in the continuity, momentum, viscosity and
     density-diffusion sums (the fluid does not act back on them), except that
     the set's optional ``uc``, ``vc`` arrays, when given, replace u, v in the
-    continuity sum (e.g. the wall's own velocity, Adami et al. 2012).  The
-    core applies the negative-pressure policy to p.  None or an empty set: the
-    fluid sums see fluid only.  Called once per force
-    evaluation, right after :func:`sphbc_boundary_update`.  The core checks the
-    returned arrays (numpy, float64, one length, C-contiguous, finite) and stops
-    the run with a one-line :class:`sphbc.errors.PluginError` naming the scheme,
+    continuity sum (e.g. the wall's own velocity, Adami et al. 2012), and its
+    ``alpha_factor`` (default 1) multiplies the artificial viscosity alpha in
+    the fluid-virtual pairs.  The core applies the negative-pressure policy to
+    p.  None or an empty set: the fluid sums see fluid only.  Called once per
+    force evaluation, right after :func:`sphbc_boundary_update`.  The core
+    checks the returned arrays (numpy, float64, one length, C-contiguous,
+    finite) and ``alpha_factor`` (a finite number >= 0) and stops the run with
+    a one-line :class:`sphbc.errors.PluginError` naming the scheme, the hook
+    and the array otherwise.
     the hook and the array otherwise.
     """
 

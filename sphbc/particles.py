@@ -19,7 +19,9 @@ class ParticleSet:
     Virtual particles may also set ``uc``, ``vc``: the velocity their fluid
     neighbours see in the continuity equation (Adami, Hu & Adams 2012 use the
     wall's own velocity there and the slip-rule velocity in the viscous terms);
-    None means u, v.
+    None means u, v.  ``alpha_factor`` (a number >= 0, default 1) scales the
+    artificial-viscosity coefficient alpha in their pairs with the fluid (the
+    boundary viscosity factor of DualSPHysics, Dominguez et al. 2022).
     """
 
     x: np.ndarray
@@ -33,6 +35,7 @@ class ParticleSet:
     kind: np.ndarray = field(default=None)
     uc: np.ndarray = field(default=None)
     vc: np.ndarray = field(default=None)
+    alpha_factor: float = 1.0
 
     def __post_init__(self):
         for name in FIELDS:

@@ -96,7 +96,7 @@ def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp, s
 
 @njit(cache=True, parallel=True)
 def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vgrid,
-                h, kernel_id, c0, rho0, g, alpha, nu, delta, delta_hydrostatic,
+                h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta, delta_hydrostatic,
                 wall_pushes_only, drho, ax, ay):
     """Fill drho, ax, ay (arrays of the fluid's length) with the sums above.
 
@@ -113,7 +113,7 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
         d1, fx1, fy1 = _sum_over(i, x, y, u, v, rho, pi_rho2, x, y, u, v, u, v, rho, p, m, fgrid,
                                  True, h, kernel_id, c0, alpha, nu, delta, hydro)
         d2, fx2, fy2 = _sum_over(i, x, y, u, v, rho, pv_rho2, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm,
-                                 vgrid, False, h, kernel_id, c0, alpha, nu, delta, hydro)
+                                 vgrid, False, h, kernel_id, c0, alpha_virtual, nu, delta, hydro)
         drho[i] = d1 + d2
         ax[i] = fx1 + fx2
         ay[i] = fy1 + fy2

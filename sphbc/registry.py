@@ -8,6 +8,7 @@ installed plugins).  Notebooks and tests can add a scheme with
 :func:`register_scheme`.
 """
 import difflib
+import math
 import os
 import re
 from dataclasses import dataclass, field
@@ -206,6 +207,10 @@ class ReturnChecks:
                 raise self._error("sphbc_boundary_sources", f"a ParticleSet whose {name} "
                                   f"{problem}" + (" (the length of x)" if "shape" in problem
                                                   else ""))
+        factor = virtual.alpha_factor
+        if not (isinstance(factor, (int, float)) and math.isfinite(factor) and factor >= 0):
+            raise self._error("sphbc_boundary_sources", f"a ParticleSet whose alpha_factor is "
+                              f"{factor!r}, expected a finite number >= 0")
         return virtual
 
     @hookimpl(wrapper=True)

@@ -84,7 +84,8 @@ class Simulation:
         fluid_rates(f.x, f.y, f.u, f.v, f.rho, f.p, f.m, self.fluid_grid.arrays,
                     vs.x, vs.y, vs.u, vs.v, vs.u if vs.uc is None else vs.uc,
                     vs.v if vs.vc is None else vs.vc, vs.rho, vp, vs.m, vgrid.arrays,
-                    self.h, self.kernel_id, self.c0, self.rho0, self.g, n["alpha"], n["nu"],
+                    self.h, self.kernel_id, self.c0, self.rho0, self.g, n["alpha"],
+                    n["alpha"] * vs.alpha_factor, n["nu"],
                     n["delta"], n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall",
                     drho, ax, ay)
         self.hook.sphbc_boundary_forces(sim=self, ax=ax, ay=ay)

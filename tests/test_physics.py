@@ -39,7 +39,7 @@ def rates(x, y, u, v, rho, p, m, h, kernel_id=WENDLAND, alpha=0.0, nu=0.0, delta
     fluid_rates(x, y, u, v, rho, p, m, CellGrid(x, y, SUPPORT * h).arrays,
                 EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY,
                 CellGrid(EMPTY, EMPTY, SUPPORT * h).arrays,
-                h, kernel_id, c0, RHO0, g, alpha, nu, delta, delta_hydrostatic, True,
+                h, kernel_id, c0, RHO0, g, alpha, alpha, nu, delta, delta_hydrostatic, True,
                 drho, ax, ay)
     return drho, ax, ay
 

@@ -222,6 +222,10 @@ SOURCE_DEFECTS = {
               " at index 2"),
     "inf vc": (lambda vs: setattr(vs, "vc", np.full(5, np.inf)), "vc has 5 non-finite"),
     "list uc": (lambda vs: setattr(vs, "uc", [0.0] * 5), "uc is a list"),
+    "negative alpha_factor": (lambda vs: setattr(vs, "alpha_factor", -1.0),
+                              "alpha_factor is -1.0, expected a finite number >= 0"),
+    "NaN alpha_factor": (lambda vs: setattr(vs, "alpha_factor", float("nan")),
+                         "alpha_factor is nan"),
 }
 
 

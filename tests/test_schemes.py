@@ -356,8 +356,6 @@ FINDINGS = {
                              "sums, near-wall pressure noise keeps the lattice moving",
     ("onset", "monaghan"): "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the "
                            "front reaches the wall (README findings)",
-    ("onset", "mirror"): "measured t* = 2.863 at H/dx = 20: P1's pressure rises after the "
-                         "front reaches the wall (README findings)",
     ("onset", "liu-shao"): "measured t* = 2.758 at H/dx = 20 (2.705 at 40): the front reaches "
                            "the wall on time but the impact pressure stays below P1's height "
                            "at first, as in Lobovsky et al.'s (2014) experiment at the same "
@@ -495,6 +493,29 @@ def test_clip_virtual_keeps_the_fluid_tension():
     in tension still pulls on its mirror image (so it is drawn towards the wall)."""
     _, ay = _lone_particle_wall_accel("mirror", -1000.0, policy="clip-virtual")
     assert ay < 0.0
+
+
+@pytest.mark.parametrize("factor", [0.0, 10.0])
+def test_mirror_viscosity_factor_scales_the_wall_viscosity(factor):
+    """scheme.viscosity_factor multiplies alpha between the fluid and its images only: a
+    lone particle at p = 0 falling onto the floor is braked by artificial viscosity
+    alone, factor times as hard as with the factor 1."""
+    def wall_braking(viscosity_factor):
+        sim, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8,
+                             settings={"scheme.viscosity_factor": viscosity_factor})
+        f = sim.fluid
+        k = int(np.argmin(np.abs(f.x - 0.6) + f.y))  # bottom row, mid tank
+        sim.fluid = f.subset(np.array([k]))
+        sim.fluid.p[:] = 0.0
+        sim.fluid.rho[:] = sim.rho0
+        sim.fluid.v[:] = -1.0
+        sim.hook.sphbc_boundary_setup(sim=sim)
+        _, _, ay = sim.evaluate_rates()
+        return ay[0] + sim.g
+
+    one = wall_braking(1.0)
+    assert one > 0.0
+    assert wall_braking(factor) == pytest.approx(factor * one, rel=1e-12, abs=1e-12)
 
 
 def test_liu_shao_mirror_sampled_hydrostatic_ghosts_continue_the_gradient():
