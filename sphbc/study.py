@@ -9,6 +9,7 @@ along ``scheme``.
 """
 import csv
 import math
+import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -35,14 +36,23 @@ def _run(config):
 
 
 def run_schemes(case, schemes, out_dir, workers=1, **config):
-    """Run every scheme on the case; return ({scheme: path}, {scheme: refusal})."""
+    """Run every scheme on the case; return ({scheme: path}, {scheme: refusal}).
+
+    ``workers`` > 1 runs them in spawned worker processes (fresh interpreters: a fork of a
+    process whose numba parallel code has started GNU OpenMP aborts, as a study that
+    tabulates one resolution before running the next did).  Spawned workers find the
+    schemes through their entry points; one registered in-process with
+    :func:`sphbc.register_scheme` is seen there only if registering it is part of
+    importing the main module.
+    """
     from .cases import case_label
     os.makedirs(out_dir, exist_ok=True)
     label = case_label(case)
     configs = [dict(config, case=case, scheme=s, out=str(Path(out_dir) / f"{label}-{s}.nc"))
                for s in schemes]
     if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers,
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
             results = list(pool.map(_run, configs))
     else:
         results = [_run(c) for c in configs]
