@@ -84,3 +84,28 @@ def test_toml_case_files_are_named_by_their_stem(tmp_path):
     toml = Path(__file__).resolve().parents[1] / "studies" / "cases" / "hydrostatic.toml"
     paths, refused = run_schemes(str(toml), ["mirror"], tmp_path, resolution=8, t_end=0.01)
     assert not refused and paths["mirror"] == str(tmp_path / "hydrostatic-mirror.nc")
+
+
+def test_worker_processes_after_parallel_numba_in_the_parent(tmp_path):
+    """run_schemes(workers=2) after the parent has run numba's parallel sums on two threads
+    (as a study that tabulates one resolution before running the next): a forked worker of
+    such a process aborts under GNU OpenMP; the spawned workers give the in-process runs."""
+    import numba
+    from sphbc import api
+    from sphbc.study import run_schemes
+    sim, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    sim.hook.sphbc_boundary_setup(sim=sim)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+    try:
+        sim.evaluate_rates()
+    finally:
+        numba.set_num_threads(threads)
+    config = dict(resolution=8, t_end=0.02, dt_out=0.01, threads=1)
+    spawned, _ = run_schemes("hydrostatic", ["mirror", "monaghan"], tmp_path / "pool",
+                             workers=2, **config)
+    serial, _ = run_schemes("hydrostatic", ["mirror", "monaghan"], tmp_path / "serial", **config)
+    for name in ("mirror", "monaghan"):
+        a, b = xr.open_dataset(spawned[name]), xr.open_dataset(serial[name])
+        assert a.attrs["status"] == b.attrs["status"] == "completed"
+        np.testing.assert_array_equal(a["p"].values, b["p"].values)
