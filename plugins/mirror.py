@@ -24,11 +24,11 @@ symmetric horizontal standing wave grows from about 1 % at t* 8 to 43 % of rho0 
 t* 15, the fluid at rest; with ``"image"`` and the defaults the error falls to 0.64 %
 at t* 20).  Mirror images also slide with their particles under free slip, and with
 velocity 0 the front of a column sliding along the floor sees its images slide behind
-it (density rate 0.10 rho0 U / dx, tests/test_schemes.py).  ``"tangential"`` (the wall surface's velocity,
-midway between particle and image) removes that but lets the thin surge layer sink into
-the floor over and over (35 886 reflections in an H/dx 40 run with factor 1) with P1
-near 0.  Both are kept as options; the viscous terms use the image velocity in every
-case.
+it (density rate 0.10 rho0 U / dx, tests/test_schemes.py).  ``"tangential"`` (the wall
+surface's velocity, midway between particle and image) removes that but lets the thin
+surge layer sink into the floor over and over (35 886 reflections in an H/dx 40 run
+with factor 1) with P1 near 0.  Both are kept as options; the viscous terms use the
+image velocity in every case.
 
 Wall viscosity (``viscosity_factor``, default 20): the artificial viscosity between a
 fluid particle and its images is alpha times this factor (DualSPHysics's

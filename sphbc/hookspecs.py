@@ -109,7 +109,6 @@ def sphbc_boundary_sources(sim):
     finite) and ``alpha_factor`` (a finite number >= 0) and stops the run with
     a one-line :class:`sphbc.errors.PluginError` naming the scheme, the hook
     and the array otherwise.
-    the hook and the array otherwise.
     """
 
 

@@ -373,8 +373,8 @@ def fluid_fluid_rates(sim):
     fluid_rates(f.x, f.y, f.u, f.v, f.rho, f.p, f.m, CellGrid(f.x, f.y, sim.support).arrays,
                 empty, empty, empty, empty, empty, empty, empty, empty, empty,
                 CellGrid(empty, empty, sim.support).arrays, sim.h, sim.kernel_id, sim.c0,
-                sim.rho0, sim.g, n["alpha"], n["alpha"], n["nu"], n["delta"], n["delta_hydrostatic"],
-                n["negative_pressure"] == "clip-wall", drho, ax, ay)
+                sim.rho0, sim.g, n["alpha"], n["alpha"], n["nu"], n["delta"],
+                n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall", drho, ax, ay)
     return drho, ax, ay
 
 

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from sphbc import cli
-from sphbc.study import compare
+from sphbc import api, cli
+from sphbc.study import combine, compare, run_schemes
 
 SCHEMES = ["monaghan", "liu-shao", "mirror"]
 
@@ -46,7 +46,6 @@ def test_compare_cli(tmp_path, capsys):
 
 def test_scheme_only_variable_is_nan_for_the_others(tmp_path):
     """liu-shao with MLS writes probe_p_scheme; the combined file keeps it, NaN for mirror."""
-    from sphbc.study import combine, run_schemes
     paths, _ = run_schemes("dambreak", ["liu-shao"], tmp_path / "a", resolution=8, t_end=0.02,
                            settings={"scheme.interpolation": "mls"})
     paths.update(run_schemes("dambreak", ["mirror"], tmp_path / "b", resolution=8, t_end=0.02)[0])
@@ -80,7 +79,6 @@ def test_a_scheme_that_refuses_the_case_is_a_row_not_a_stop(tmp_path):
 
 
 def test_toml_case_files_are_named_by_their_stem(tmp_path):
-    from sphbc.study import run_schemes
     toml = Path(__file__).resolve().parents[1] / "studies" / "cases" / "hydrostatic.toml"
     paths, refused = run_schemes(str(toml), ["mirror"], tmp_path, resolution=8, t_end=0.01)
     assert not refused and paths["mirror"] == str(tmp_path / "hydrostatic-mirror.nc")
@@ -91,8 +89,6 @@ def test_worker_processes_after_parallel_numba_in_the_parent(tmp_path):
     (as a study that tabulates one resolution before running the next): a forked worker of
     such a process aborts under GNU OpenMP; the spawned workers give the in-process runs."""
     import numba
-    from sphbc import api
-    from sphbc.study import run_schemes
     sim, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
     sim.hook.sphbc_boundary_setup(sim=sim)
     threads = numba.get_num_threads()
