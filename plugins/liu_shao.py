@@ -192,7 +192,8 @@ def station_loads(stations, members, member_start, cx, cy, cnx, cny, ctx, cty, c
                 if wall_pushes_only:
                     pi_rho2 = max(pi_rho2, 0.0)
                 ax, ay, _, _ = pair_acceleration(rx, ry, r2, fu[i] - vu[j], fv[i] - vv[j],
-                                                 pi_rho2, frho[i], vrho[j], vp[j], vm[j], h,
+                                                 pi_rho2, frho[i], vrho[j],
+                                                 vp[j] / (vrho[j] * vrho[j]), vm[j], h,
                                                  kernel_id, c0, alpha, nu)
                 load += fm[i] * (ax * cnx[s] + ay * cny[s])
         out[k] = load

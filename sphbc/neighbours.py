@@ -48,45 +48,53 @@ def _bin(x, y, x0, y0, cell, ncx, ncy):
     return count, order
 
 
-@njit(cache=True)
-def _scan(i, qx, qy, x, y, x0, y0, cell, ncx, ncy, cell_start, order, r2max,
-          exclude_self, out, k_out):
-    """Count (``out`` empty) or write the neighbours of query point i."""
+@njit(cache=True, inline="always")
+def row_runs(i, qx, qy, x0, y0, cell, ncx, ncy):
+    """Rows (jy_lo, jy_hi) and columns (jx_lo, jx_hi) of the cells around query point i;
+    jx_lo > jx_hi when none."""
     cx = int(np.floor((qx[i] - x0) / cell))
     cy = int(np.floor((qy[i] - y0) / cell))
-    found = 0
-    write = out.shape[0] > 0
-    for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-        for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            c = jy * ncx + jx
-            for s in range(cell_start[c], cell_start[c + 1]):
-                j = order[s]
-                if exclude_self and j == i:
-                    continue
-                dx = qx[i] - x[j]
-                dy = qy[i] - y[j]
-                if dx * dx + dy * dy < r2max:
-                    if write:
-                        out[k_out + found] = j
-                    found += 1
-    return found
+    return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 1, ncx - 1)
 
 
 @njit(cache=True, parallel=True)
-def _query(qx, qy, x, y, x0, y0, cell, ncx, ncy, cell_start, order, radius, exclude_self):
+def _query(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius, exclude_self):
+    """One pass: each query writes its hits into its own slot of a scratch array sized by
+    its candidates (the points in its 3 x 3 cells), then the hits are packed.  ``sx``,
+    ``sy``: the sources in cell order, so the three cells of a row are one contiguous run."""
     nq = qx.shape[0]
     r2max = radius * radius
-    start = np.zeros(nq + 1, np.int64)
-    empty = np.empty(0, np.int64)
+    slot = np.zeros(nq + 1, np.int64)
     for i in prange(nq):
-        start[i + 1] = _scan(i, qx, qy, x, y, x0, y0, cell, ncx, ncy, cell_start, order,
-                             r2max, exclude_self, empty, 0)
+        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(i, qx, qy, x0, y0, cell, ncx, ncy)
+        if jx_lo <= jx_hi:
+            for jy in range(jy_lo, jy_hi):
+                slot[i + 1] += cell_start[jy * ncx + jx_hi + 1] - cell_start[jy * ncx + jx_lo]
+    for i in range(nq):
+        slot[i + 1] += slot[i]
+    scratch = np.empty(slot[nq], np.int64)
+    start = np.zeros(nq + 1, np.int64)
+    for i in prange(nq):
+        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(i, qx, qy, x0, y0, cell, ncx, ncy)
+        found = 0
+        if jx_lo <= jx_hi:
+            for jy in range(jy_lo, jy_hi):
+                for s in range(cell_start[jy * ncx + jx_lo], cell_start[jy * ncx + jx_hi + 1]):
+                    j = order[s]
+                    if exclude_self and j == i:
+                        continue
+                    dx = qx[i] - sx[s]
+                    dy = qy[i] - sy[s]
+                    if dx * dx + dy * dy < r2max:
+                        scratch[slot[i] + found] = j
+                        found += 1
+        start[i + 1] = found
     for i in range(nq):
         start[i + 1] += start[i]
     index = np.empty(start[nq], np.int64)
     for i in prange(nq):
-        _scan(i, qx, qy, x, y, x0, y0, cell, ncx, ncy, cell_start, order,
-              r2max, exclude_self, index, start[i])
+        n = start[i + 1] - start[i]
+        index[start[i]:start[i + 1]] = scratch[slot[i]:slot[i] + n]
     return start, index
 
 
@@ -107,6 +115,9 @@ class CellGrid:
             self.ncx = self.ncy = 1
         self.cell_start, self.order = _bin(self.x, self.y, self.x0, self.y0,
                                            self.radius, self.ncx, self.ncy)
+        # the sources in cell order: a query reads them contiguously
+        self.sorted_x = self.x[self.order]
+        self.sorted_y = self.y[self.order]
 
     @property
     def arrays(self):
@@ -121,7 +132,7 @@ class CellGrid:
         """
         qx = np.ascontiguousarray(qx, dtype=np.float64)
         qy = np.ascontiguousarray(qy, dtype=np.float64)
-        start, index = _query(qx, qy, self.x, self.y, self.x0, self.y0, self.radius,
+        start, index = _query(qx, qy, self.sorted_x, self.sorted_y, self.x0, self.y0, self.radius,
                               self.ncx, self.ncy, self.cell_start, self.order,
                               self.radius, exclude_self)
         return Neighbours(start, index)

@@ -21,7 +21,9 @@ r_ij = r_i - r_j, grad_i W_ij = W'(r) r_ij / r and V_j = m_j / rho_j:
 The fluid neighbours are found inside the loop from the cell grid (no stored
 lists): ``fgrid`` and ``vgrid`` are the (x0, y0, cell, ncx, ncy, cell_start,
 order) tuples of :class:`sphbc.neighbours.CellGrid` for the fluid and the
-virtual particles.
+virtual particles.  Each source set is first copied into its cell order, so a
+row of three cells is read as one contiguous run; the neighbours are visited in
+the same order as in a cell-by-cell walk, so the sums do not change by a bit.
 
 Fluid-fluid pair terms are antisymmetric, so they conserve linear momentum.
 Virtual particles act on the fluid through the same terms but the fluid does
@@ -31,14 +33,15 @@ import numpy as np
 from numba import njit, prange
 
 from .kernels import kernel_dw
+from .neighbours import row_runs
 
 
 @njit(cache=True, inline="always")
-def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, p_j, m_j, h, kernel_id, c0,
-                      alpha, nu):
+def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, pj_rho2, m_j, h, kernel_id,
+                      c0, alpha, nu):
     """Momentum-equation acceleration of particle i due to neighbour j (pressure, artificial
     and laminar viscosity) and grad_i W_ij: (ax, ay, gx, gy); r_ij = (rx, ry), v_ij = (uij, vij),
-    ``pi_rho2`` = p_i / rho_i^2."""
+    ``pi_rho2`` = p_i / rho_i^2, ``pj_rho2`` = p_j / rho_j^2."""
     eps = 0.01 * h * h
     r = np.sqrt(r2)
     dw = kernel_dw(r, h, kernel_id)
@@ -48,7 +51,7 @@ def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, p_j, m_j, h, 
     visc = 0.0
     if alpha > 0.0 and vr < 0.0:
         visc = -alpha * c0 * (h * vr / (r2 + eps)) / (0.5 * (rho_i + rho_j))
-    coef = m_j * (pi_rho2 + p_j / (rho_j * rho_j) + visc)
+    coef = m_j * (pi_rho2 + pj_rho2 + visc)
     ax = -coef * gx
     ay = -coef * gy
     if nu > 0.0:
@@ -59,39 +62,62 @@ def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, p_j, m_j, h, 
 
 
 @njit(cache=True, inline="always")
-def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp, sm, grid,
+def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp_rho2, sm, grid,
               same_set, h, kernel_id, c0, alpha, nu, delta, hydro):
-    """Contributions to (drho_i, ax_i, ay_i) of the source set (sx, ...) binned in ``grid``."""
+    """Contributions to (drho_i, ax_i, ay_i) of the source set binned in ``grid``
+    (``sp_rho2``: the sources' p / rho^2).
+
+    The source arrays (sx, ...) are in the grid's cell order (``_in_cell_order``), so
+    the three cells of one row are one contiguous run: neighbour j = order[s] is read at
+    s, in the same order as cell by cell, hence the same sums to the last bit."""
     x0, y0, cell, ncx, ncy, cstart, order = grid
     r2max = 4.0 * h * h
     dr = 0.0
     fx = 0.0
     fy = 0.0
-    cx = int(np.floor((x[i] - x0) / cell))
-    cy = int(np.floor((y[i] - y0) / cell))
-    for jy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-        for jx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            c = jy * ncx + jx
-            for s in range(cstart[c], cstart[c + 1]):
-                j = order[s]
-                if same_set and j == i:
-                    continue
-                rx = x[i] - sx[j]
-                ry = y[i] - sy[j]
-                r2 = rx * rx + ry * ry
-                if r2 <= 0.0 or r2 >= r2max:
-                    continue
-                ax_ij, ay_ij, gx, gy = pair_acceleration(
-                    rx, ry, r2, u[i] - su[j], v[i] - sv[j], pi_rho2, rho[i], srho[j], sp[j],
-                    sm[j], h, kernel_id, c0, alpha, nu)
-                dr += sm[j] * ((u[i] - suc[j]) * gx + (v[i] - svc[j]) * gy)
-                fx += ax_ij
-                fy += ay_ij
-                if same_set and delta > 0.0:
-                    # 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W) / r^2 V_j, r_ji = -r_ij
-                    dr -= (delta * h * c0 * 2.0 * (srho[j] - rho[i] - hydro * (y[i] - sy[j]))
-                           * (rx * gx + ry * gy) / r2 * sm[j] / srho[j])
+    jy_lo, jy_hi, jx_lo, jx_hi = row_runs(i, x, y, x0, y0, cell, ncx, ncy)
+    if jx_lo > jx_hi:
+        return dr, fx, fy
+    for jy in range(jy_lo, jy_hi):
+        for s in range(cstart[jy * ncx + jx_lo], cstart[jy * ncx + jx_hi + 1]):
+            if same_set and order[s] == i:
+                continue
+            rx = x[i] - sx[s]
+            ry = y[i] - sy[s]
+            r2 = rx * rx + ry * ry
+            if r2 <= 0.0 or r2 >= r2max:
+                continue
+            ax_ij, ay_ij, gx, gy = pair_acceleration(
+                rx, ry, r2, u[i] - su[s], v[i] - sv[s], pi_rho2, rho[i], srho[s], sp_rho2[s],
+                sm[s], h, kernel_id, c0, alpha, nu)
+            dr += sm[s] * ((u[i] - suc[s]) * gx + (v[i] - svc[s]) * gy)
+            fx += ax_ij
+            fy += ay_ij
+            if same_set and delta > 0.0:
+                # 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W) / r^2 V_j, r_ji = -r_ij
+                dr -= (delta * h * c0 * 2.0 * (srho[s] - rho[i] - hydro * (y[i] - sy[s]))
+                       * (rx * gx + ry * gy) / r2 * sm[s] / srho[s])
     return dr, fx, fy
+
+
+@njit(cache=True)
+def _in_cell_order(order, x, y, u, v, uc, vc, rho, p, m):
+    """A source set gathered into its grid's cell order, one row per field: x, y, u, v,
+    uc, vc, rho, p / rho^2 (once per particle rather than per pair), m."""
+    n = order.shape[0]
+    out = np.empty((9, n))
+    for s in range(n):
+        j = order[s]
+        out[0, s] = x[j]
+        out[1, s] = y[j]
+        out[2, s] = u[j]
+        out[3, s] = v[j]
+        out[4, s] = uc[j]
+        out[5, s] = vc[j]
+        out[6, s] = rho[j]
+        out[7, s] = p[j] / (rho[j] * rho[j])
+        out[8, s] = m[j]
+    return out
 
 
 @njit(cache=True, parallel=True)
@@ -107,13 +133,19 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
     never pulls the fluid towards it.
     """
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
-    for i in prange(x.shape[0]):
+    fs = _in_cell_order(fgrid[6], x, y, u, v, u, v, rho, p, m)
+    vs = _in_cell_order(vgrid[6], vx, vy, vu, vv, vuc, vvc, vrho, vp, vm)
+    forder = fgrid[6]
+    for k in prange(x.shape[0]):
+        i = forder[k]  # fluid in cell order: neighbouring i share their neighbours in cache
         pi_rho2 = p[i] / (rho[i] * rho[i])
         pv_rho2 = max(pi_rho2, 0.0) if wall_pushes_only else pi_rho2
-        d1, fx1, fy1 = _sum_over(i, x, y, u, v, rho, pi_rho2, x, y, u, v, u, v, rho, p, m, fgrid,
-                                 True, h, kernel_id, c0, alpha, nu, delta, hydro)
-        d2, fx2, fy2 = _sum_over(i, x, y, u, v, rho, pv_rho2, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm,
-                                 vgrid, False, h, kernel_id, c0, alpha_virtual, nu, delta, hydro)
+        d1, fx1, fy1 = _sum_over(i, x, y, u, v, rho, pi_rho2, fs[0], fs[1], fs[2], fs[3], fs[4],
+                                 fs[5], fs[6], fs[7], fs[8], fgrid, True, h, kernel_id, c0,
+                                 alpha, nu, delta, hydro)
+        d2, fx2, fy2 = _sum_over(i, x, y, u, v, rho, pv_rho2, vs[0], vs[1], vs[2], vs[3], vs[4],
+                                 vs[5], vs[6], vs[7], vs[8], vgrid, False, h, kernel_id, c0,
+                                 alpha_virtual, nu, delta, hydro)
         drho[i] = d1 + d2
         ax[i] = fx1 + fx2
         ay[i] = fy1 + fy2

@@ -181,3 +181,73 @@ def test_hydrostatic_correction_of_density_diffusion():
     top = y > ny * DX - DX
     assert np.all(d_off[top] > 0), "denser water below diffuses up: top rows gain density"
     assert np.abs(d_on).max() < 0.05 * np.abs(d_off).max()
+
+
+def all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, hydro,
+                    wall_pushes_only):
+    """The module docstring's sums over every pair (no neighbour search), in numpy."""
+    from sphbc.kernels import kernel_dw
+    x, y, u, v, rho, p, m = fl
+    vx, vy, vu, vv, vuc, vvc, vrho, vp, vm = vs
+    n = x.size
+    drho, ax, ay = np.zeros(n), np.zeros(n), np.zeros(n)
+    eps = 0.01 * h * h
+    sources = [((x, y, u, v, u, v, rho, p, m), True, alpha),
+               ((vx, vy, vu, vv, vuc, vvc, vrho, vp, vm), False, alpha_virtual)]
+    for i in range(n):
+        pi = p[i] / rho[i] ** 2
+        for (sx, sy, su, sv, suc, svc, srho, sp, sm), fluid, a in sources:
+            if not fluid and wall_pushes_only:
+                pi = max(pi, 0.0)
+            for j in range(sx.size):
+                rx, ry = x[i] - sx[j], y[i] - sy[j]
+                r2 = rx * rx + ry * ry
+                if (fluid and j == i) or r2 <= 0.0 or r2 >= (SUPPORT * h) ** 2:
+                    continue
+                r = math.sqrt(r2)
+                gx, gy = kernel_dw(r, h, kernel_id) * rx / r, kernel_dw(r, h, kernel_id) * ry / r
+                uij, vij = u[i] - su[j], v[i] - sv[j]
+                vr = uij * rx + vij * ry
+                visc = (-a * C0 * h * vr / (r2 + eps) / (0.5 * (rho[i] + srho[j]))
+                        if a > 0 and vr < 0 else 0.0)
+                coef = sm[j] * (pi + sp[j] / srho[j] ** 2 + visc)
+                lam = sm[j] * 4 * nu * (rx * gx + ry * gy) / ((rho[i] + srho[j]) * (r2 + eps))
+                ax[i] += -coef * gx + lam * uij
+                ay[i] += -coef * gy + lam * vij
+                drho[i] += sm[j] * ((u[i] - suc[j]) * gx + (v[i] - svc[j]) * gy)
+                if fluid:
+                    drho[i] -= (delta * h * C0 * 2 * (srho[j] - rho[i] - hydro * (y[i] - sy[j]))
+                                * (rx * gx + ry * gy) / r2 * sm[j] / srho[j])
+    return drho, ax, ay
+
+
+@given(fluid=random_fluid(), kernel_id=kernels, alpha=st.floats(0.0, 2.0),
+       virtual_alpha=st.floats(0.0, 2.0), nu=st.sampled_from([0.0, 1e-3]),
+       delta=st.sampled_from([0.0, 0.1]), hydrostatic=st.booleans(),
+       wall_pushes_only=st.booleans(), n_virtual=st.integers(0, 40), seed=st.integers(0, 2 ** 31))
+def test_rates_equal_all_pairs_sums(fluid, kernel_id, alpha, virtual_alpha, nu, delta,
+                                    hydrostatic, wall_pushes_only, n_virtual, seed):
+    """The cell-list sums, fluid and virtual neighbours both, equal the formulas summed over
+    every pair: no neighbour missed, none counted twice, each term as documented."""
+    x, y, u, v, rho, p, m, h = fluid
+    rng = np.random.default_rng(seed)
+    # virtual particles around and inside the fluid block, some outside its bounding box
+    vx = rng.uniform(x.min() - 3 * h, x.max() + 3 * h, n_virtual)
+    vy = rng.uniform(y.min() - 3 * h, y.max() + 3 * h, n_virtual)
+    vu, vv, vuc, vvc = (rng.normal(0, 1, n_virtual) for _ in range(4))
+    vrho = RHO0 * (1 + rng.uniform(-0.03, 0.03, n_virtual))
+    vp = rng.uniform(0, 2e4, n_virtual)
+    vm = np.full(n_virtual, RHO0 * DX * DX)
+    hydro = RHO0 * G / C0 ** 2 if hydrostatic else 0.0
+    n = x.size
+    drho, ax, ay = np.empty(n), np.empty(n), np.empty(n)
+    fluid_rates(x, y, u, v, rho, p, m, CellGrid(x, y, SUPPORT * h).arrays,
+                vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, CellGrid(vx, vy, SUPPORT * h).arrays,
+                h, kernel_id, C0, RHO0, G, alpha, virtual_alpha, nu, delta, hydrostatic,
+                wall_pushes_only, drho, ax, ay)
+    want = all_pairs_rates((x, y, u, v, rho, p, m), (vx, vy, vu, vv, vuc, vvc, vrho, vp, vm),
+                           h, kernel_id, alpha, virtual_alpha, nu, delta, hydro,
+                           wall_pushes_only)
+    for got, ref in zip((drho, ax, ay), want):
+        scale = np.abs(ref).max() + 1e-300
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * scale)
