@@ -50,8 +50,8 @@ def _bin(x, y, x0, y0, cell, ncx, ncy):
 
 @njit(cache=True, inline="always")
 def row_runs(i, qx, qy, x0, y0, cell, ncx, ncy):
-    """Rows (jy_lo, jy_hi) and columns (jx_lo, jx_hi) of the cells around query point i;
-    jx_lo > jx_hi when none."""
+    """The cells around query point i: rows jy_lo <= jy < jy_hi, columns jx_lo to jx_hi
+    inclusive (jx_lo > jx_hi when the point lies beyond the grid's columns)."""
     cx = int(np.floor((qx[i] - x0) / cell))
     cy = int(np.floor((qy[i] - y0) / cell))
     return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 1, ncx - 1)
@@ -132,8 +132,8 @@ class CellGrid:
         """
         qx = np.ascontiguousarray(qx, dtype=np.float64)
         qy = np.ascontiguousarray(qy, dtype=np.float64)
-        start, index = _query(qx, qy, self.sorted_x, self.sorted_y, self.x0, self.y0, self.radius,
-                              self.ncx, self.ncy, self.cell_start, self.order,
+        start, index = _query(qx, qy, self.sorted_x, self.sorted_y, self.x0, self.y0,
+                              self.radius, self.ncx, self.ncy, self.cell_start, self.order,
                               self.radius, exclude_self)
         return Neighbours(start, index)
 
