@@ -35,8 +35,10 @@ the H/dx = 80 run completes, and |rho/rho0 - 1| passes 0.10 on 14 steps within 1
 H/dx = 40 the defaults complete with 4 % of the guard to spare; D = 1 or 20 g H, p1, p2 = 6, 4
 or 4, 2 and spacing dx/8 each stop at 0.61-0.62 s; at H/dx = 80 each stops by 0.607 s.
 With the guard at 20 % all of them complete at both resolutions; the best P1 RMS
-against Buchner is 0.36 (``python studies/paper_comparison.py options --scheme monaghan
-[--resolution 80]``, studies/RESULTS.md).
+against Buchner is 0.36.  A stiffer fluid, ``--set c0_factor=25`` (or 30), lets the
+defaults complete at both under the 10 % guard (H/dx 80 peak 0.096 / 0.078), at 1.23 / 1.47
+times the steps and with a rougher wall pressure (``python studies/paper_comparison.py
+options --scheme monaghan [--resolution 80]``, studies/RESULTS.md).
 """
 import numpy as np
 from numba import njit, prange

@@ -51,7 +51,11 @@ OPTIONS = {"liu-shao": [
     # the core's divergence guard relaxed (not a scheme option): what the variants do when
     # the first impact's transient compression is not allowed to stop them
     (("guard 20 %" if label == "default" else f"{label}, guard 20 %"),
-     {**settings, "max_density_change": 0.2}) for label, settings in MONAGHAN_VARIANTS]}
+     {**settings, "max_density_change": 0.2}) for label, settings in MONAGHAN_VARIANTS] + [
+    # a stiffer fluid (not a scheme option either): the first impact's compression is a
+    # water hammer of order u/c0, so it should shrink as c0 grows
+    ("c0 25 sqrt(gH)", {"c0_factor": 25.0}),
+    ("c0 30 sqrt(gH)", {"c0_factor": 30.0})]}
 
 
 WORKERS = 2
