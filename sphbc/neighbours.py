@@ -7,6 +7,7 @@ point i are ``index[start[i]:start[i + 1]]``.  The same two calls serve the
 fluid-fluid, fluid-virtual and virtual-fluid sets and the probes.
 """
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit, prange
@@ -115,9 +116,12 @@ class CellGrid:
             self.ncx = self.ncy = 1
         self.cell_start, self.order = _bin(self.x, self.y, self.x0, self.y0,
                                            self.radius, self.ncx, self.ncy)
-        # the sources in cell order: a query reads them contiguously
-        self.sorted_x = self.x[self.order]
-        self.sorted_y = self.y[self.order]
+
+    @cached_property
+    def _sorted_xy(self):
+        """The sources in cell order (a query reads them contiguously), made at the first
+        query: the virtual grid of a step only feeds the fluid sums, which gather their own."""
+        return self.x[self.order], self.y[self.order]
 
     @property
     def arrays(self):
@@ -132,7 +136,8 @@ class CellGrid:
         """
         qx = np.ascontiguousarray(qx, dtype=np.float64)
         qy = np.ascontiguousarray(qy, dtype=np.float64)
-        start, index = _query(qx, qy, self.sorted_x, self.sorted_y, self.x0, self.y0,
+        sx, sy = self._sorted_xy
+        start, index = _query(qx, qy, sx, sy, self.x0, self.y0,
                               self.radius, self.ncx, self.ncy, self.cell_start, self.order,
                               self.radius, exclude_self)
         return Neighbours(start, index)

@@ -64,12 +64,9 @@ def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, pj_rho2, m_j,
 @njit(cache=True, inline="always")
 def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp_rho2, sm, grid,
               same_set, h, kernel_id, c0, alpha, nu, delta, hydro):
-    """Contributions to (drho_i, ax_i, ay_i) of the source set binned in ``grid``
-    (``sp_rho2``: the sources' p / rho^2).
-
-    The source arrays (sx, ...) are in the grid's cell order (``_in_cell_order``), so
-    the three cells of one row are one contiguous run: neighbour j = order[s] is read at
-    s, in the same order as cell by cell, hence the same sums to the last bit."""
+    """Contributions to (drho_i, ax_i, ay_i) of the source set binned in ``grid``; the
+    source arrays are in the grid's cell order (``_in_cell_order``; ``sp_rho2``: p / rho^2),
+    so source s is particle order[s]."""
     x0, y0, cell, ncx, ncy, cstart, order = grid
     r2max = 4.0 * h * h
     dr = 0.0
@@ -133,9 +130,9 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
     never pulls the fluid towards it.
     """
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
-    fs = _in_cell_order(fgrid[6], x, y, u, v, u, v, rho, p, m)
-    vs = _in_cell_order(vgrid[6], vx, vy, vu, vv, vuc, vvc, vrho, vp, vm)
     forder = fgrid[6]
+    fs = _in_cell_order(forder, x, y, u, v, u, v, rho, p, m)
+    vs = _in_cell_order(vgrid[6], vx, vy, vu, vv, vuc, vvc, vrho, vp, vm)
     for k in prange(x.shape[0]):
         i = forder[k]  # fluid in cell order: neighbouring i share their neighbours in cache
         pi_rho2 = p[i] / (rho[i] * rho[i])
