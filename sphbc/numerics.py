@@ -32,11 +32,17 @@ NUMERICS = {
     "probe_offset": Param(0.0, "probes sample this many dx inside the fluid from their point, "
                           "along the inward normal of the nearest wall (0: at the point)",
                           low=0.0, high=5.0),
+    "probe_h_factor": Param(1.0, "probes interpolate with this times the simulation's h "
+                            "(support 2 h factor); 1: the simulation's kernel; TrixiParticles' "
+                            "dam-break sensors use 2", low=0.5, high=4.0),
+    "probe_clip": Param(False, "probes take negative fluid pressure as 0 before interpolating "
+                        "(TrixiParticles' dam-break sensors do)"),
     "probe_dt": Param(0.001, "probe sampling interval [s] of simulated time", low=0.0,
                       open_low=True, high=0.01),
 }
 
-PROBE_METHOD = ("Shepard interpolation of fluid pressure (simulation kernel and h, virtual "
+PROBE_METHOD = ("Shepard interpolation of fluid pressure (simulation kernel, smoothing length "
+                "probe_h_factor h, negative pressure taken as 0 if probe_clip, virtual "
                 "particles excluded) at the probe point moved probe_offset dx along the nearest "
                 "wall's inward normal; 0 Pa with no fluid in the support; "
                 "sampled at the end of the first step at or after each grid time")

@@ -22,17 +22,23 @@ SNAPSHOT_FIELDS = {
 }
 
 
-def fluid_values_at(sim, px, py, fields, method=SHEPARD, **options):
-    """Interpolate fluid fields at points (px, py) from the current fluid positions."""
+def fluid_values_at(sim, px, py, fields, method=SHEPARD, h_factor=1.0, **options):
+    """Interpolate fluid fields at points (px, py) from the current fluid positions, with
+    smoothing length ``h_factor`` times the simulation's."""
     f = sim.fluid
-    grid = CellGrid(f.x, f.y, sim.support)
-    return interpolate(px, py, grid.query(px, py), f, fields, sim.h, sim.kernel_id, method,
-                       **options)[0]
+    grid = CellGrid(f.x, f.y, sim.support * h_factor)
+    return interpolate(px, py, grid.query(px, py), f, fields, sim.h * h_factor, sim.kernel_id,
+                       method, **options)[0]
 
 
 def shepard_pressure(sim, px, py):
-    """The core's probe method: Shepard interpolation of fluid pressure at (px, py)."""
-    return fluid_values_at(sim, px, py, [sim.fluid.p])[0]
+    """The core's probe method: Shepard interpolation of fluid pressure at (px, py), with
+    the numerics ``probe_h_factor`` (smoothing length / h) and ``probe_clip`` (negative
+    pressure taken as 0)."""
+    p = sim.fluid.p
+    if sim.numerics["probe_clip"]:
+        p = np.maximum(p, 0.0)
+    return fluid_values_at(sim, px, py, [p], h_factor=sim.numerics["probe_h_factor"])[0]
 
 
 def front_position(sim):

@@ -8,6 +8,7 @@
     python studies/paper_comparison.py options     [--resolution 40] [--scheme monaghan]  # variants
     python studies/paper_comparison.py wall        [--resolution 40]  # where P1 is lost
     python studies/paper_comparison.py sensors     [--resolution 40]  # Lobovsky's 4 sensors
+    python studies/paper_comparison.py sampling    [--resolution 40]  # how P1 is read
 
 Every study runs its schemes side by side with :func:`sphbc.study.compare` (two worker
 processes, one numba thread each) into ``studies/out/<study>-<resolution>/`` (netCDF,
@@ -403,6 +404,78 @@ def study_sensors(args):
     print(f"figure: {png.relative_to(HERE.parent)}")
 
 
+# how P1 is read (the flow is the same in every variant; only the probe changes): the
+# issue's point probe with the simulation's kernel, negative pressure clipped, a kernel twice
+# as wide, and both -- TrixiParticles' dam-break sensor (validation/dam_break_2d/sensors.jl)
+SAMPLING_VARIANTS = [
+    ("point, h (default)", {}),
+    ("clipped", {"probe_clip": True}),
+    ("2h", {"probe_h_factor": 2.0}),
+    ("2h, clipped (TrixiParticles)", {"probe_h_factor": 2.0, "probe_clip": True}),
+]
+
+
+def study_sampling(args):
+    """The dam-break P1 read four ways (``SAMPLING_VARIANTS``) from runs that differ only in
+    their probe settings: onset, first maximum and RMS against Buchner, Lobovsky's sensor 4
+    and TrixiParticles' WCSPH and EDAC (same H/dx), and time means per window."""
+    from concurrent.futures import ProcessPoolExecutor
+    import xarray as xr
+    from sphbc import metrics as M
+    from sphbc.study import _run
+    res = args.resolution
+    out_dir = OUT / f"sampling-{res}"
+    variants = [v for v in SAMPLING_VARIANTS
+                if not args.variants or v[0] in args.variants.split(";")]
+    paths = {(s, label): out_dir / f"dambreak-{s}-{_slug(label)}.nc"
+             for s in SCHEMES for label, _ in variants}
+    # the default snapshot interval, so that the step sequence (snapshots shorten the step to
+    # land on them) and hence the flow is the dam-break study's
+    todo = [{"case": "dambreak", "scheme": s, "resolution": res, "settings": settings,
+             "threads": 1, "out": str(paths[s, label])}
+            for s in SCHEMES for label, settings in variants
+            if not (args.reuse and paths[s, label].exists())]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with ProcessPoolExecutor(max_workers=WORKERS) as pool:
+        list(pool.map(_run, todo))
+
+    def read(name):
+        return M.read_reference(HERE / "reference" / name)
+
+    refs = {"Buchner": read("buchner2002_P1.csv"),
+            "Lobovsky S4": read("lobovsky2014_H300_sensor4.csv")}
+    if res in (40, 80):
+        refs.update({f"TrixiParticles {m}": read(f"trixiparticles_{m}_H{res}_S4.csv")
+                     for m in ("WCSPH", "EDAC")})
+    heads = ["onset t*", "first max [2, 4]"] + [f"RMS vs {k}" for k in refs] + [
+        f"mean t* [{a}, {b})" for a, b in MEAN_WINDOWS]
+    lines = [f"# How P1 is read (dam break, H/dx {res})", "",
+             f"Command: `python studies/paper_comparison.py sampling --resolution {res}`.  "
+             "Each scheme is run once per probe variant; the variants change only the probe "
+             "(`probe_h_factor`, `probe_clip`), not the flow.  Raw p* = p/(rho0 g H) at "
+             "(3.22, 0.160) m against t* = t sqrt(g/H); onset = first p* > 0.1; RMS over the "
+             "reference's points in t* [2, 5.6]; time means as in the sensors study.  "
+             "TrixiParticles' sensor: Shepard mean of fluid pressure, smoothing length twice the "
+             "simulation's, negative pressure clipped, over an 8.4 mm wall segment (a point here).",
+             "", "| signal | status | " + " | ".join(heads) + " |",
+             "|---|---|" + "---|" * len(heads)]
+
+    def cells(t, p):
+        out = [f"{M.impact_onset(t, p):.3f}", f"{M.window_max(t, p, 2.0, 4.0)[0]:.3f}"]
+        out += [f"{M.rms_against(t, p, r['t_nd'], r['p_nd']):.3f}" if t[-1] >= 5.6 else "--"
+                for r in refs.values()]
+        return out + [f"{M.time_mean(t, p, a, b):.2f}" for a, b in MEAN_WINDOWS]
+
+    for name, r in refs.items():
+        lines.append(f"| {name} | reference | " + " | ".join(cells(r["t_nd"], r["p_nd"])) + " |")
+    for (s, label), path in paths.items():
+        ds = xr.open_dataset(path)
+        t, p = M.probe_series(ds, "P1")
+        lines.append(f"| {s}, {label} | {ds.attrs['status']} | " + " | ".join(cells(t, p))
+                     + " |")
+    _write_table(f"sampling-{res}.md", lines, {})
+
+
 def study_resolution(args):
     for res in (int(r) for r in args.resolutions.split(",")):
         args.resolution = res
@@ -414,7 +487,8 @@ def main(argv=None):
     global WORKERS, SCHEMES
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=("dambreak", "obstacle", "hydrostatic", "surge",
-                                          "resolution", "options", "wall", "sensors"))
+                                          "resolution", "options", "wall", "sensors",
+                                          "sampling"))
     parser.add_argument("--resolution", type=int, default=40)
     parser.add_argument("--workers", type=int, default=2, help="runs in parallel processes")
     parser.add_argument("--resolutions", default="20,40,80",
@@ -423,6 +497,8 @@ def main(argv=None):
                         help="options study: the scheme whose variants are run")
     parser.add_argument("--schemes", default=",".join(SCHEMES),
                         help="comma-separated schemes to run side by side")
+    parser.add_argument("--variants", default="",
+                        help="sampling study: ';'-separated variant labels (default: all)")
     parser.add_argument("--reuse", action="store_true",
                         help="tabulate existing runs of the same study instead of rerunning")
     args = parser.parse_args(argv)
@@ -443,6 +519,8 @@ def main(argv=None):
         study_wall(args)
     elif args.study == "sensors":
         study_sensors(args)
+    elif args.study == "sampling":
+        study_sampling(args)
     else:
         study_options(args)
     print("command: python studies/paper_comparison.py " + " ".join(argv or sys.argv[1:]))

@@ -253,6 +253,47 @@ def test_probe_offset_moves_the_sample_point_inside():
     assert rec0.probe_p[0][0] > rec.probe_p[0][0] + 0.5 * 1000 * 9.81 * 3 * 0.06
 
 
+def test_probe_h_factor_and_clip_match_a_brute_force_shepard_sum():
+    """probe_h_factor widens the probe's kernel (smoothing length factor * h, support
+    2 factor h) and probe_clip takes negative fluid pressure as 0 before the Shepard sum
+    (TrixiParticles' sensors: factor 2, clipped); checked against a numpy sum over every
+    fluid particle."""
+    from sphbc.kernels import kernel_w
+    from sphbc.record import shepard_pressure
+    px, py = np.array([1.2, 0.6, 0.3]), np.array([0.3, 0.0, 0.45])
+    readings = {}
+    for factor, clip in [(1.0, False), (2.0, False), (2.0, True), (0.7, True)]:
+        sim, _ = api.prepare("hydrostatic", "mirror", 10,
+                             settings={"probe_h_factor": factor, "probe_clip": clip})
+        f = sim.fluid
+        f.p[:] = np.random.default_rng(3).normal(0.0, 2000.0, f.n)  # tension and compression
+        got = shepard_pressure(sim, px, py)
+        h = sim.h * factor
+        p = np.maximum(f.p, 0.0) if clip else f.p
+        want = []
+        for qx, qy in zip(px, py):
+            w = np.array([kernel_w(r, h, sim.kernel_id)
+                          for r in np.hypot(f.x - qx, f.y - qy)]) * f.m / f.rho
+            want.append((w * p).sum() / w.sum())
+        np.testing.assert_allclose(got, want, rtol=1e-10)
+        readings[factor, clip] = got
+    # each option changes the reading
+    assert np.abs(readings[2.0, False] - readings[1.0, False]).min() > 1.0
+    assert np.all(readings[2.0, True] > readings[2.0, False])
+
+
+def test_probe_settings_do_not_change_the_flow():
+    """The probe options only change what is read: same particles, different P1."""
+    runs = []
+    for settings in ({}, {"probe_h_factor": 2.0, "probe_clip": True}):
+        sim, rec = api.prepare("dambreak", "liu-shao", 8, settings=settings,
+                               probes={"C": (0.0, 0.1)})  # on the left wall, in the column
+        sim.run(0.03, 0.01)
+        runs.append((sim.fluid.x.copy(), np.array(rec.probe_p)))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    assert not np.array_equal(runs[0][1], runs[1][1])
+
+
 def test_interrupted_run_writes_what_it_has(tmp_path):
     """Ctrl-C (KeyboardInterrupt) mid-run: status 'interrupted', the file is still written
     with every snapshot and probe sample taken so far."""
