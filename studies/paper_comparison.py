@@ -102,6 +102,20 @@ def _write_table(name, lines, refused):
     print(target.read_text())
 
 
+def _run_configs(configs):
+    """Run ``sphbc.study._run`` configs in WORKERS processes (each writes its own file)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from sphbc.study import _run
+    with ProcessPoolExecutor(max_workers=WORKERS) as pool:
+        list(pool.map(_run, configs))
+
+
+def _reference(name):
+    """A reference curve of studies/reference/ as {column: array}."""
+    from sphbc.metrics import read_reference
+    return read_reference(HERE / "reference" / name)
+
+
 def study_compare(args, case, schemes, times, t_end=None, settings=None, dt_out=0.01):
     name = f"{args.study}-{args.resolution}"
     out_dir = OUT / name
@@ -113,8 +127,6 @@ def study_compare(args, case, schemes, times, t_end=None, settings=None, dt_out=
 def study_options(args):
     """One scheme (``--scheme``, default liu-shao) with one option changed at a time, on the
     dam break; table ``options-<scheme>-<resolution>.md``."""
-    from concurrent.futures import ProcessPoolExecutor
-    from sphbc.study import _run
     scheme = args.scheme
     name = f"options-{scheme}-{args.resolution}"
     out_dir = OUT / name
@@ -123,8 +135,7 @@ def study_options(args):
     todo = [{"case": "dambreak", "scheme": scheme, "resolution": args.resolution,
              "settings": settings, "threads": 1, "out": str(paths[label])}
             for label, settings in options if not (args.reuse and paths[label].exists())]
-    with ProcessPoolExecutor(max_workers=WORKERS) as pool:
-        list(pool.map(_run, todo))
+    _run_configs(todo)
     import xarray as xr
     from sphbc.study import run_metrics, write_table
     rows = [{"variant": label, "settings": json.dumps(settings),
@@ -275,20 +286,16 @@ def study_sensors(args):
     paths, refused = _runs("dambreak", SCHEMES, out_dir, args.reuse, resolution=res,
                            dt_out=0.02, probes=probes)
     runs = {s: xr.open_dataset(p) for s, p in paths.items()}
-
-    def read(name):
-        return M.read_reference(HERE / "reference" / name)
-
     refs, other_sph = {}, {}  # RMS columns; rows only
     for k, (name, _) in enumerate(SENSORS, start=1):
-        refs[name] = {"Lobovsky 2014 (exp.)": read(f"lobovsky2014_H300_sensor{k}.csv"),
-                      "De Courcy 2024 (SPH)": read(f"decourcy2024_SPH_P{k}.csv")}
+        refs[name] = {"Lobovsky 2014 (exp.)": _reference(f"lobovsky2014_H300_sensor{k}.csv"),
+                      "De Courcy 2024 (SPH)": _reference(f"decourcy2024_SPH_P{k}.csv")}
         # TrixiParticles' own validation results at De Courcy's sensor heights
         other_sph[name] = {f"TrixiParticles {m} H/dx {n} (SPH)":
-                           read(f"trixiparticles_{m}_H{n}_{name}.csv")
+                           _reference(f"trixiparticles_{m}_H{n}_{name}.csv")
                            for m in ("WCSPH", "EDAC") for n in (40, 80)}
-    refs["S4"]["Buchner 2002 (exp.)"] = read("buchner2002_P1.csv")
-    marrone = read("marrone2011_deltaSPH_P1.csv")  # the curve the issue's P1 target is from
+    refs["S4"]["Buchner 2002 (exp.)"] = _reference("buchner2002_P1.csv")
+    marrone = _reference("marrone2011_deltaSPH_P1.csv")  # the curve the issue's P1 target is from
     for n in (40, 80):
         other_sph["S4"][f"Marrone 2011 delta-SPH H/dx {n} (SPH)"] = {
             "t_nd": marrone["t_nd"], "p_nd": marrone[f"p_H_dx{n}"]}
@@ -381,7 +388,7 @@ def study_sensors(args):
     fronts = {}
     for m in ("WCSPH", "EDAC"):
         for n in (40, 80):
-            r = read(f"trixiparticles_{m}_H{n}_front.csv")
+            r = _reference(f"trixiparticles_{m}_H{n}_front.csv")
             fronts[f"TrixiParticles {m} H/dx {n} (SPH)"] = (r["t_nd"], r["x_m"])
     for s, ds in runs.items():
         tstar = ds["probe_time"].values * math.sqrt(float(ds.attrs["g"]) / float(ds.attrs["H"]))
@@ -419,10 +426,8 @@ def study_sampling(args):
     """The dam-break P1 read four ways (``SAMPLING_VARIANTS``) from runs that differ only in
     their probe settings: onset, first maximum and RMS against Buchner, Lobovsky's sensor 4
     and TrixiParticles' WCSPH and EDAC (same H/dx), and time means per window."""
-    from concurrent.futures import ProcessPoolExecutor
     import xarray as xr
     from sphbc import metrics as M
-    from sphbc.study import _run
     res = args.resolution
     out_dir = OUT / f"sampling-{res}"
     variants = [v for v in SAMPLING_VARIANTS
@@ -436,16 +441,11 @@ def study_sampling(args):
             for s in SCHEMES for label, settings in variants
             if not (args.reuse and paths[s, label].exists())]
     out_dir.mkdir(parents=True, exist_ok=True)
-    with ProcessPoolExecutor(max_workers=WORKERS) as pool:
-        list(pool.map(_run, todo))
-
-    def read(name):
-        return M.read_reference(HERE / "reference" / name)
-
-    refs = {"Buchner": read("buchner2002_P1.csv"),
-            "Lobovsky S4": read("lobovsky2014_H300_sensor4.csv")}
+    _run_configs(todo)
+    refs = {"Buchner": _reference("buchner2002_P1.csv"),
+            "Lobovsky S4": _reference("lobovsky2014_H300_sensor4.csv")}
     if res in (40, 80):
-        refs.update({f"TrixiParticles {m}": read(f"trixiparticles_{m}_H{res}_S4.csv")
+        refs.update({f"TrixiParticles {m}": _reference(f"trixiparticles_{m}_H{res}_S4.csv")
                      for m in ("WCSPH", "EDAC")})
     heads = ["onset t*", "first max [2, 4]"] + [f"RMS vs {k}" for k in refs] + [
         f"mean t* [{a}, {b})" for a, b in MEAN_WINDOWS]
