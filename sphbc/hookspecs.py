@@ -20,20 +20,22 @@ Where a hook receives ``sim`` it is the :class:`sphbc.solver.Simulation`:
 in place only where a hook says so), ``sim.walls`` (list of
 :class:`sphbc.geometry.Wall`), ``sim.dx``, ``sim.h``, ``sim.c0``, ``sim.rho0``,
 ``sim.g``, ``sim.H``, ``sim.kernel_id``, ``sim.numerics`` (dict), ``sim.t``,
-``sim.step_count``, ``sim.evaluations`` (rate evaluations so far, two a step),
+``sim.step_count``, ``sim.evaluations`` (rate evaluations so far: two a step, one with
+``numerics.integrator = leapfrog``),
 ``sim.stage_time`` (time of the stage being evaluated),
 ``sim.last_dt``, ``sim.support`` (2h) and ``sim.fluid_grid``
 (:class:`sphbc.neighbours.CellGrid` of the fluid at the stage being evaluated,
-cell size 2h: ``sim.fluid_grid.query(px, py)`` gives the fluid neighbours of
+built at its first use in the evaluation, cell size 2h: ``sim.fluid_grid.query(px, py)`` gives the fluid neighbours of
 any points).
 
 One step of the core, top to bottom (two force evaluations per step for the
-two-stage integrators)::
+two-stage integrators ``pc`` and ``symplectic``; with ``leapfrog`` the fluid is first
+moved and predicted with the rates of the previous step, ``sphbc_boundary_integrate``
+stage 0 follows, then one evaluation and stage 1)::
 
-    fluid neighbour search
     sphbc_boundary_update       (refresh virtual particles from the fluid)
     sphbc_boundary_sources      (virtual particles entering the fluid sums)
-    fluid-virtual neighbour search
+    pair lists kept or rebuilt  (fluid-fluid and fluid-virtual, sphbc.verlet)
     fluid sums                  (continuity, momentum, viscosity, delta-SPH)
     sphbc_boundary_forces       (wall accelerations added in place)
     gravity, integration
@@ -131,12 +133,15 @@ def sphbc_boundary_integrate(sim, stage, dt):
     evolves by continuity) over one integration stage.  Optional.
 
     Called in every stage right after the core has integrated the fluid and before the
-    fluid's equation of state: ``stage`` 0 (the predictor, ``dt`` half the step) and 1
-    (the corrector, ``dt`` the full step).  In both the core moved the fluid from its
-    state at the start of the step by ``dt`` times the rates of the evaluation just
-    made (the one whose ``sphbc_boundary_update`` ran last); a scheme advances its
-    own state the same way: state = state_at_step_start + dt * its rate from that
-    evaluation (keep the start state at stage 0).  Must not change ``sim.fluid``.
+    fluid's equation of state: ``stage`` 0 (the predictor, ``dt`` half the step; with
+    ``leapfrog`` the prediction to the step's end, ``dt`` the full step, made before the
+    step's one evaluation with the rates of the previous one) and 1 (the corrector,
+    ``dt`` the full step).  In both the core moved the fluid from its state at the start
+    of the step by about ``dt`` times the rates of the evaluation made last (the one
+    whose ``sphbc_boundary_update`` ran last); a scheme advances its own state the same
+    way: state = state_at_step_start + dt * its rate from that evaluation (keep the
+    start state at stage 0; with ``leapfrog`` this is first order in the scheme's state,
+    the fluid's being the trapezoid of the two rates).  Must not change ``sim.fluid``.
     Return value ignored.
     """
 

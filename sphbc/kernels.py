@@ -51,3 +51,19 @@ def kernel_dw(r, h, kernel_id):
         return a * (-3.0 * q + 2.25 * q * q) / h
     t = 2.0 - q
     return a * (-0.75 * t * t) / h
+
+
+@njit(cache=True, inline="always")
+def kernel_dw_over_r(r, h, kernel_id):
+    """(dW/dr) / r, finite at r = 0 for both kernels' inner part: grad W = this times r_ij."""
+    q = r / h
+    if q >= 2.0:
+        return 0.0
+    if kernel_id == WENDLAND:
+        t = 1.0 - 0.5 * q
+        return (-5.0 * 7.0 / (4.0 * math.pi)) / (h * h * h * h) * t * t * t
+    a = 10.0 / (7.0 * math.pi) / (h * h * h * h)
+    if q < 1.0:
+        return a * (-3.0 + 2.25 * q)
+    t = 2.0 - q
+    return a * (-0.75 * t * t) / q

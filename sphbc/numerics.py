@@ -14,7 +14,11 @@ NUMERICS = {
     "cfl": Param(0.25, "CFL number of the adaptive time step", low=0.0, high=1.0, open_low=True),
     "integrator": Param("pc", "pc: predictor-corrector (Monaghan 1989, midpoint); symplectic: "
                         "position Verlet (kick at the midpoint, trapezoidal drift); both evaluate "
-                        "the rates twice per step", choices=("pc", "symplectic")),
+                        "the rates twice per step; leapfrog: velocity Verlet (kick-drift-kick), "
+                        "one evaluation per step", choices=("pc", "symplectic", "leapfrog")),
+    "skin": Param(0.3, "Verlet-list skin in units of h: the fluid sums' pair lists reach 2h + "
+                  "skin and are kept while no particle has moved more than half the skin "
+                  "(0: rebuilt at every evaluation)", low=0.0, high=2.0),
     "reinit": Param("none", "periodic re-initialisation of the fluid density",
                     choices=("none", "shepard", "mls")),
     "reinit_every": Param(30, "steps between density re-initialisations", low=1),

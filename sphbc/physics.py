@@ -32,7 +32,7 @@ not act back on them.
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_dw
+from .kernels import kernel_dw, kernel_dw_over_r
 from .neighbours import row_runs
 
 
@@ -143,6 +143,168 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
         d2, fx2, fy2 = _sum_over(i, x, y, u, v, rho, pv_rho2, vs[0], vs[1], vs[2], vs[3], vs[4],
                                  vs[5], vs[6], vs[7], vs[8], vgrid, False, h, kernel_id, c0,
                                  alpha_virtual, nu, delta, hydro)
+        drho[i] = d1 + d2
+        ax[i] = fx1 + fx2
+        ay[i] = fy1 + fy2
+
+
+
+@njit(cache=True)
+def _gathered(order, x, y, u, v, uc, vc, rho, p, m):
+    """As :func:`_in_cell_order`, with a tenth row: the volume m / rho."""
+    n = order.shape[0]
+    out = np.empty((n, 10))
+    for s in range(n):
+        j = order[s]
+        out[s, 0] = x[j]
+        out[s, 1] = y[j]
+        out[s, 2] = u[j]
+        out[s, 3] = v[j]
+        out[s, 4] = uc[j]
+        out[s, 5] = vc[j]
+        out[s, 6] = rho[j]
+        out[s, 7] = p[j] / (rho[j] * rho[j])
+        out[s, 8] = m[j]
+        out[s, 9] = m[j] / rho[j]
+    return out
+
+
+@njit(cache=True, inline="always")
+def _sum_listed(k, fs, pi_rho2, ss, start, index, same_set, h, kernel_id, c0, alpha, nu, delta,
+                hydro):
+    """The terms of :func:`pair_acceleration` and the continuity and delta-SPH sums for
+    fluid particle ``k`` of the list's cell order (its fields ``fs[k]``), over its list
+    entries into the gathered source set ``ss``.  Written with F = W'(r) / r, so that
+    grad_i W_ij = F r_ij and (r_ij . grad_i W_ij) / r^2 = F: one square root and at most
+    one division a pair."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    xi, yi, ui, vi, rhoi = fs[k, 0], fs[k, 1], fs[k, 2], fs[k, 3], fs[k, 6]
+    dr = 0.0
+    fx = 0.0
+    fy = 0.0
+    for e in range(start[k], start[k + 1]):
+        s = index[e]
+        rx = xi - ss[s, 0]
+        ry = yi - ss[s, 1]
+        r2 = rx * rx + ry * ry
+        if r2 <= 0.0 or r2 >= r2max:
+            continue
+        f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id)
+        uij = ui - ss[s, 2]
+        vij = vi - ss[s, 3]
+        vr = uij * rx + vij * ry
+        coef = pi_rho2 + ss[s, 7]
+        if alpha > 0.0 and vr < 0.0:
+            coef -= alpha * c0 * h * vr / ((r2 + eps) * (0.5 * (rhoi + ss[s, 6])))
+        coef *= ss[s, 8] * f
+        fx -= coef * rx
+        fy -= coef * ry
+        if nu > 0.0:
+            lam = ss[s, 8] * 4.0 * nu * f * r2 / ((rhoi + ss[s, 6]) * (r2 + eps))
+            fx += lam * uij
+            fy += lam * vij
+        dr += ss[s, 8] * f * ((ui - ss[s, 4]) * rx + (vi - ss[s, 5]) * ry)
+        if same_set and delta > 0.0:
+            dr -= delta * h * c0 * 2.0 * (ss[s, 6] - rhoi - hydro * (yi - ss[s, 1])) * f * ss[s, 9]
+    return dr, fx, fy
+
+
+@njit(cache=True, parallel=True)
+def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share):
+    """Each fluid-fluid pair (k, s > k) of the half list once: particle k's terms summed
+    into ``own[k]``, the partner's into ``share[e]`` of the entry e.  The terms of s
+    follow from those of k: grad_s W = -grad_k W, Pi and the continuity term symmetric,
+    the delta-SPH bracket antisymmetric, m_k and V_k in place of m_s and V_s."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    dcoef = 2.0 * delta * h * c0
+    for k in prange(fs.shape[0]):
+        xi, yi, ui, vi, rhoi, pi_rho2 = fs[k, 0], fs[k, 1], fs[k, 2], fs[k, 3], fs[k, 6], fs[k, 7]
+        mi, voli = fs[k, 8], fs[k, 9]
+        dr = 0.0
+        fx = 0.0
+        fy = 0.0
+        for e in range(start[k], start[k + 1]):
+            s = index[e]
+            rx = xi - fs[s, 0]
+            ry = yi - fs[s, 1]
+            r2 = rx * rx + ry * ry
+            if r2 <= 0.0 or r2 >= r2max:
+                share[e, 0] = 0.0
+                share[e, 1] = 0.0
+                share[e, 2] = 0.0
+                continue
+            f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id)
+            uij = ui - fs[s, 2]
+            vij = vi - fs[s, 3]
+            vr = uij * rx + vij * ry
+            coef = pi_rho2 + fs[s, 7]
+            if alpha > 0.0 and vr < 0.0:
+                coef -= alpha * c0 * h * vr / ((r2 + eps) * (0.5 * (rhoi + fs[s, 6])))
+            coef *= f
+            gx = coef * rx
+            gy = coef * ry
+            cont = f * vr
+            mj = fs[s, 8]
+            ax_i = -mj * gx
+            ay_i = -mj * gy
+            ax_s = mi * gx
+            ay_s = mi * gy
+            if nu > 0.0:
+                lam = 4.0 * nu * f * r2 / ((rhoi + fs[s, 6]) * (r2 + eps))
+                ax_i += mj * lam * uij
+                ay_i += mj * lam * vij
+                ax_s -= mi * lam * uij
+                ay_s -= mi * lam * vij
+            dr_i = mj * cont
+            dr_s = mi * cont
+            if delta > 0.0:
+                bracket = dcoef * (fs[s, 6] - rhoi - hydro * (yi - fs[s, 1])) * f
+                dr_i -= bracket * fs[s, 9]
+                dr_s += bracket * voli
+            dr += dr_i
+            fx += ax_i
+            fy += ay_i
+            share[e, 0] = dr_s
+            share[e, 1] = ax_s
+            share[e, 2] = ay_s
+        own[k, 0] = dr
+        own[k, 1] = fx
+        own[k, 2] = fy
+
+
+@njit(cache=True, parallel=True)
+def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentry,
+                       vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vorder, vstart, vindex,
+                       h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta,
+                       delta_hydrostatic, wall_pushes_only, drho, ax, ay):
+    """:func:`fluid_rates` over Verlet lists (:class:`sphbc.verlet.PairLists`): the same
+    pair terms, each list entry checked against r < 2h; fluid-fluid pairs evaluated once
+    (:func:`_fluid_pairs`).  Fluid particle ``order[k]`` owns the half-list entries
+    ``index[start[k]:start[k + 1]]`` (positions in ``order``), the entries
+    ``tentry[tstart[k]:tstart[k + 1]]`` where it is the partner, and the virtual entries
+    ``vindex[vstart[k]:vstart[k + 1]]`` (positions in ``vorder``).  Each particle adds
+    its own pairs, then its partners' shares in entry order, then the virtual set: the
+    order depends on the lists, never on the threads."""
+    hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
+    fs = _gathered(order, x, y, u, v, u, v, rho, p, m)
+    vs = _gathered(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm)
+    n = x.shape[0]
+    own = np.empty((n, 3))
+    share = np.empty((index.shape[0], 3))
+    _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share)
+    for k in prange(n):
+        i = order[k]
+        d1, fx1, fy1 = own[k, 0], own[k, 1], own[k, 2]
+        for t in range(tstart[k], tstart[k + 1]):
+            e = tentry[t]
+            d1 += share[e, 0]
+            fx1 += share[e, 1]
+            fy1 += share[e, 2]
+        pv_rho2 = max(fs[k, 7], 0.0) if wall_pushes_only else fs[k, 7]
+        d2, fx2, fy2 = _sum_listed(k, fs, pv_rho2, vs, vstart, vindex, False, h, kernel_id, c0,
+                                   alpha_virtual, nu, delta, hydro)
         drho[i] = d1 + d2
         ax[i] = fx1 + fx2
         ay[i] = fy1 + fy2

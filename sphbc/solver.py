@@ -1,16 +1,24 @@
 """The WCSPH simulation: one time step reads top to bottom in :meth:`Simulation.step`.
 
-Integrators (``numerics.integrator``), both with two rate evaluations per step:
+Integrators (``numerics.integrator``):
 
-* ``pc`` -- predictor-corrector (Monaghan 1989): half step with the rates at t_n,
-  rates at t_n+1/2, then phi_n+1 = phi_n + dt dphi/dt(t_n+1/2) for velocity and
-  density and x_n+1 = x_n + dt v_n+1/2 (the midpoint rule);
-* ``symplectic`` -- same predictor and kick, drift x_n+1 = x_n + dt (v_n + v_n+1)/2.
+* ``pc`` -- predictor-corrector (Monaghan 1989), two rate evaluations per step: half
+  step with the rates at t_n, rates at t_n+1/2, then phi_n+1 = phi_n + dt dphi/dt(t_n+1/2)
+  for velocity and density and x_n+1 = x_n + dt v_n+1/2 (the midpoint rule);
+* ``symplectic`` -- same predictor and kick, drift x_n+1 = x_n + dt (v_n + v_n+1)/2;
+* ``leapfrog`` -- velocity Verlet (kick-drift-kick), one evaluation per step: with the
+  rates a_n of the previous step, x_n+1 = x_n + dt v_n + dt^2/2 a_n; the rates are
+  evaluated there with the velocity and density predicted to t_n+1 (v_n + dt a_n,
+  rho_n + dt drho_n: the viscous terms and the EOS see the fields of the same time as
+  the positions); then v_n+1 = v_n + dt/2 (a_n + a_n+1), likewise rho.  The first step
+  evaluates a_0 once more; a change of the state between steps (a scheme's correction)
+  keeps the a_n computed before it.
 
 Time step: dt = cfl * min(h / (c0 + max|v|), sqrt(h / max|a|), 0.125 h^2 / nu),
 shortened to land exactly on each snapshot time.  Pressure from the Tait EOS
 after every stage; the negative-pressure policy is applied there (fluid) and to
-the scheme's virtual particles before they enter the sums.
+the scheme's virtual particles before they enter the sums.  The sums run over Verlet
+pair lists (:mod:`sphbc.verlet`, ``numerics.skin``).
 """
 import math
 import time
@@ -23,8 +31,9 @@ from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
 from .particles import ParticleSet
-from .physics import fluid_rates
+from .physics import fluid_rates_listed
 from .registry import add_observer, run_manager
+from .verlet import PairLists
 
 
 class Diverged(Exception):
@@ -55,11 +64,14 @@ class Simulation:
         self.t = 0.0
         self.stage_time = 0.0
         self.step_count = 0
-        self.evaluations = 0  # rate evaluations (two per step)
+        self.evaluations = 0  # rate evaluations (two per step, one with leapfrog)
         self.last_dt = 0.0
         self.max_accel = 0.0
         self.wall_time = 0.0
         self.virtual = ParticleSet.empty()
+        self.pairs = PairLists(self.support, self.numerics["skin"] * self.h)
+        self._fluid_grid = None
+        self._rates = None  # leapfrog: (drho, ax, ay) of the last evaluation
         self.pm = run_manager(scheme_name, scheme_plugin, observers)
         self.hook = self.pm.hook
 
@@ -68,28 +80,47 @@ class Simulation:
         add_observer(self.pm, plugin, name or type(plugin).__name__)
 
     # ------------------------------------------------------------------ rates
+    @property
+    def fluid_grid(self):
+        """CellGrid (cell 2h) of the fluid at the stage being evaluated, built at first use."""
+        if self._fluid_grid is None:
+            f = self.fluid
+            self._fluid_grid = CellGrid(f.x, f.y, self.support)
+        return self._fluid_grid
+
+    @fluid_grid.setter
+    def fluid_grid(self, grid):
+        self._fluid_grid = grid
+
+    @property
+    def list_rebuilds(self):
+        """Fluid pair-list builds so far (``sphbc bench``)."""
+        return self.pairs.rebuilds
+
     def evaluate_rates(self):
         """Fluid rates (drho/dt, ax, ay) at the current state, gravity included."""
         f = self.fluid
         self.evaluations += 1
-        self.fluid_grid = CellGrid(f.x, f.y, self.support)
+        self._fluid_grid = None
         self.hook.sphbc_boundary_update(sim=self)
         # its arrays are checked by the core's wrapper (sphbc.registry.ReturnChecks)
         vs = self.hook.sphbc_boundary_sources(sim=self)
         self.virtual = vs = ParticleSet.empty() if vs is None else vs
         vp = self.virtual_pressure(vs.p)
-        vgrid = CellGrid(vs.x, vs.y, self.support)
+        pl = self.pairs.update(f.x, f.y, vs.x, vs.y)
         drho = np.empty(f.n)
         ax = np.empty(f.n)
         ay = np.empty(f.n)
         n = self.numerics
-        fluid_rates(f.x, f.y, f.u, f.v, f.rho, f.p, f.m, self.fluid_grid.arrays,
-                    vs.x, vs.y, vs.u, vs.v, vs.u if vs.uc is None else vs.uc,
-                    vs.v if vs.vc is None else vs.vc, vs.rho, vp, vs.m, vgrid.arrays,
-                    self.h, self.kernel_id, self.c0, self.rho0, self.g, n["alpha"],
-                    n["alpha"] * vs.alpha_factor, n["nu"],
-                    n["delta"], n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall",
-                    drho, ax, ay)
+        fluid_rates_listed(f.x, f.y, f.u, f.v, f.rho, f.p, f.m, pl.order, pl.start, pl.index,
+                           pl.tstart, pl.tentry,
+                           vs.x, vs.y, vs.u, vs.v, vs.u if vs.uc is None else vs.uc,
+                           vs.v if vs.vc is None else vs.vc, vs.rho, vp, vs.m,
+                           pl.vorder, pl.vstart, pl.vindex,
+                           self.h, self.kernel_id, self.c0, self.rho0, self.g, n["alpha"],
+                           n["alpha"] * vs.alpha_factor, n["nu"],
+                           n["delta"], n["delta_hydrostatic"],
+                           n["negative_pressure"] == "clip-wall", drho, ax, ay)
         self.hook.sphbc_boundary_forces(sim=self, ax=ax, ay=ay)
         ay -= self.g
         return drho, ax, ay
@@ -117,9 +148,12 @@ class Simulation:
         return self.numerics["cfl"] * dt
 
     def step(self, dt):
-        """Advance the fluid by dt: two rate evaluations (each: neighbour search, boundary
-        update, virtual set, sums, wall forces, gravity), each followed by the integration of
-        the fluid and of the scheme's own state, and the EOS; then the scheme's correction.  :meth:`run` calls the observers after each step."""
+        """Advance the fluid by dt: two rate evaluations (one with leapfrog; each: boundary
+        update, virtual set, pair lists, sums, wall forces, gravity), each followed by the
+        integration of the fluid and of the scheme's own state, and the EOS; then the
+        scheme's correction.  :meth:`run` calls the observers after each step."""
+        if self.numerics["integrator"] == "leapfrog":
+            return self._leapfrog_step(dt)
         f = self.fluid
         x0, y0, u0, v0, rho0 = f.x.copy(), f.y.copy(), f.u.copy(), f.v.copy(), f.rho.copy()
         # predictor: rates at t_n, half step
@@ -146,6 +180,36 @@ class Simulation:
             f.y = y0 + 0.5 * dt * (v0 + f.v)
         f.rho = rho0 + dt * drho
         self.hook.sphbc_boundary_integrate(sim=self, stage=1, dt=dt)
+        self._end_step(dt, ax, ay)
+
+    def _leapfrog_step(self, dt):
+        """Velocity Verlet: drift with a_n, one evaluation at t_n+1 on the predicted
+        velocity and density, then the kick with the mean of a_n and a_n+1."""
+        f = self.fluid
+        if self._rates is None or self._rates[0].shape[0] != f.n:
+            self.stage_time = self.t
+            self._rates = self.evaluate_rates()
+        drho0, ax0, ay0 = self._rates
+        u0, v0, rho0 = f.u.copy(), f.v.copy(), f.rho.copy()
+        f.x = f.x + dt * u0 + 0.5 * dt * dt * ax0
+        f.y = f.y + dt * v0 + 0.5 * dt * dt * ay0
+        f.u = u0 + dt * ax0
+        f.v = v0 + dt * ay0
+        f.rho = rho0 + dt * drho0
+        self.hook.sphbc_boundary_integrate(sim=self, stage=0, dt=dt)
+        self._set_pressure()
+        self.stage_time = self.t + dt
+        drho, ax, ay = self.evaluate_rates()
+        f.u = u0 + 0.5 * dt * (ax0 + ax)
+        f.v = v0 + 0.5 * dt * (ay0 + ay)
+        f.rho = rho0 + 0.5 * dt * (drho0 + drho)
+        self.hook.sphbc_boundary_integrate(sim=self, stage=1, dt=dt)
+        self._rates = (drho, ax, ay)
+        self._end_step(dt, ax, ay)
+
+    def _end_step(self, dt, ax, ay):
+        """Settling damping, density re-initialisation, EOS, the scheme's correction."""
+        f = self.fluid
         if self.t < self.case.damping_time:
             relax = 1.0 / (1.0 + self.case.damping_rate * dt)
             f.u *= relax

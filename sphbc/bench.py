@@ -1,0 +1,326 @@
+"""``sphbc bench``: the cost of the step, measured on a flow in motion.
+
+The timed steps start from a state in motion (the dam break at t = 0.3 s by default: at
+rest the neighbours never change and the figure flatters).  That state is reached once,
+untimed, and kept as a small .npz in the cache folder (``SPHBC_CACHE_DIR``, default
+``~/.cache/sphbc``), keyed by case, scheme, resolution and settings, so that runs of
+different commits time the same particles.  The scheme's own state is rebuilt by its
+``sphbc_boundary_setup`` from the loaded fluid.
+
+Shares of the step: the fluid sums (``sphbc.physics`` rate kernel), the scheme's hooks
+(timed through pluggy's hook-call monitoring) and the rest (integration, EOS, grids,
+Python).  ``--bare`` also times the pair loop alone over a prebuilt neighbour list on
+the same particles, so "full step / bare loop" is measured in one run.
+Speed is measured here, never asserted in the tests.
+"""
+import argparse
+import hashlib
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+DEFAULT_START = {"dambreak": 0.3, "obstacle": 0.3}
+BOUNDARY_HOOKS = ("sphbc_boundary_setup", "sphbc_boundary_update", "sphbc_boundary_sources",
+                  "sphbc_boundary_forces", "sphbc_boundary_integrate", "sphbc_boundary_correct")
+
+
+def cache_dir():
+    return os.environ.get("SPHBC_CACHE_DIR") or os.path.join(os.path.expanduser("~"), ".cache",
+                                                             "sphbc")
+
+
+def _state_path(case, scheme, resolution, settings, t_start):
+    key = json.dumps([case, scheme, resolution, sorted(settings.items()), t_start], default=str)
+    digest = hashlib.sha256(key.encode()).hexdigest()[:16]
+    return os.path.join(cache_dir(), "bench", f"{os.path.basename(str(case))}-{scheme}-"
+                        f"{resolution}-{digest}.npz")
+
+
+def _quiet(prepared):
+    """The Simulation of ``prepare`` without its recorder (nothing is written while timing)."""
+    sim, recorder = prepared
+    sim.pm.unregister(recorder)
+    return sim
+
+
+def _load_state(sim, path):
+    data = np.load(path)
+    f = sim.fluid
+    if data["x"].shape[0] != f.n:
+        return False
+    for name in ("x", "y", "u", "v", "rho"):
+        setattr(f, name, np.ascontiguousarray(data[name]))
+    sim.t = float(data["t"])
+    sim.max_accel = float(data["max_accel"])
+    sim._set_pressure()
+    return True
+
+
+def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=print):
+    """A Simulation at t_start: from the cache, else run there (untimed) and cache it."""
+    from .api import prepare
+    if t_start <= 0:
+        return _quiet(prepare(case, scheme, resolution, settings=settings))
+    path = _state_path(case, scheme, resolution, settings, t_start)
+    sim = _quiet(prepare(case, scheme, resolution, settings=settings))
+    if not fresh and os.path.exists(path) and _load_state(sim, path):
+        say(f"start state t = {t_start} s read from {path}")
+        return sim
+    sim, _ = prepare(case, scheme, resolution, settings=settings)
+    say(f"reaching t = {t_start} s untimed (kept in {path}) ...")
+    sim.run(t_start, t_start)
+    if sim.status != "completed":
+        raise SystemExit(f"sphbc: error: the run to the start time {t_start} s {sim.status}")
+    f = sim.fluid
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".tmp.npz"
+    np.savez(tmp, x=f.x, y=f.y, u=f.u, v=f.v, rho=f.rho, t=sim.t, max_accel=sim.max_accel)
+    os.replace(tmp, path)
+    fresh_sim = _quiet(prepare(case, scheme, resolution, settings=settings))
+    _load_state(fresh_sim, path)
+    return fresh_sim
+
+
+class HookTimer:
+    """Wall time spent in the boundary hooks (pluggy hook-call monitoring)."""
+
+    def __init__(self, pm):
+        self.total = 0.0
+        self._t0 = {}
+        pm.add_hookcall_monitoring(self.before, self.after)
+
+    def before(self, name, impls, kwargs):
+        if name in BOUNDARY_HOOKS:
+            self._t0[name] = time.perf_counter()
+
+    def after(self, outcome, name, impls, kwargs):
+        if name in self._t0:
+            self.total += time.perf_counter() - self._t0.pop(name)
+
+
+class SumTimer:
+    """Wraps the rate kernel that the solver calls, adding its wall time."""
+
+    def __init__(self, module, attr):
+        self.module, self.attr = module, attr
+        self.inner = getattr(module, attr)
+        self.total = 0.0
+        setattr(module, attr, self)
+
+    def __call__(self, *args, **kwargs):
+        t0 = time.perf_counter()
+        out = self.inner(*args, **kwargs)
+        self.total += time.perf_counter() - t0
+        return out
+
+    def restore(self):
+        setattr(self.module, self.attr, self.inner)
+
+
+def _rate_kernel_name(solver):
+    """The rate kernel's name in sphbc.solver (so that older commits can be timed too)."""
+    return "fluid_rates_listed" if hasattr(solver, "fluid_rates_listed") else "fluid_rates"
+
+
+def _advance(sim, steps):
+    """The run loop's body without snapshot landing: K steps of the adaptive dt."""
+    for _ in range(steps):
+        dt = sim.next_dt()
+        sim.step(dt)
+        sim.t += dt
+        reason = sim.check_state()
+        if reason:
+            raise SystemExit(f"sphbc: error: diverged ({reason}) at t = {sim.t:.6g} s while timing")
+        sim.hook.sphbc_step_end(sim=sim)
+
+
+def mean_neighbours(sim):
+    """Mean fluid and virtual neighbours (within the support 2h) of a fluid particle."""
+    from .neighbours import CellGrid
+    f, vs = sim.fluid, sim.virtual
+    nf = CellGrid(f.x, f.y, sim.support).query(f.x, f.y, exclude_self=True)
+    nv = CellGrid(vs.x, vs.y, sim.support).query(f.x, f.y)
+    return nf.index.size / max(f.n, 1), nv.index.size / max(f.n, 1)
+
+
+def bare_rate(sim, repeat=20):
+    """Particle-evaluations/s of the bare pair loop on the fluid-fluid pairs of sim."""
+    from .bench_loop import bare_loop
+    from .neighbours import CellGrid
+    f = sim.fluid
+    nb = CellGrid(f.x, f.y, sim.support).query(f.x, f.y, exclude_self=True)
+    out = [np.empty(f.n) for _ in range(3)]
+    args = (f.x, f.y, f.u, f.v, f.rho, f.p, f.m, nb.start, nb.index, sim.h, sim.c0,
+            sim.numerics["alpha"], *out)
+    bare_loop(*args)
+    t0 = time.perf_counter()
+    for _ in range(repeat):
+        bare_loop(*args)
+    return f.n * repeat / (time.perf_counter() - t0)
+
+
+def _rss_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def first_step_time(case, scheme, resolution, cold):
+    """Seconds from launching a fresh ``python`` to the end of its first step; with
+    ``cold`` in an empty numba cache (every function compiled)."""
+    env = dict(os.environ)
+    tmp = None
+    if cold:
+        tmp = tempfile.mkdtemp(prefix="sphbc-cold-")
+        env["NUMBA_CACHE_DIR"] = tmp
+    code = ("import time, sys; t0 = float(sys.argv[1])\n"
+            "from sphbc.api import prepare\n"
+            f"sim, _ = prepare({case!r}, {scheme!r}, {resolution})\n"
+            "sim.hook.sphbc_boundary_setup(sim=sim); sim.step(sim.next_dt())\n"
+            "print(time.time() - t0)")
+    out = subprocess.run([sys.executable, "-c", code, repr(time.time())], env=env,
+                         capture_output=True, text=True, check=True)
+    if tmp:
+        import shutil
+        shutil.rmtree(tmp, ignore_errors=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=None,
+          settings=None, t_start=None, bare=False, startup=False, cold=False, fresh=False,
+          say=print):
+    """Time ``steps`` steps in motion; return the figures as a dict."""
+    import numba
+    from . import solver
+    from .errors import ConfigError
+    if threads:
+        if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
+            raise ConfigError(f"--threads = {threads}: must be in [1, "
+                              f"{numba.config.NUMBA_NUM_THREADS}]")
+        numba.set_num_threads(int(threads))
+    settings = dict(settings or {})
+    if t_start is None:
+        t_start = DEFAULT_START.get(case, 0.0)
+    rss0 = _rss_mb()
+    sim = start_state(case, scheme, resolution, settings, t_start, fresh=fresh, say=say)
+    sim.hook.sphbc_boundary_setup(sim=sim)
+    _advance(sim, 2)  # compile anything left, settle the scheme's state
+    hooks = HookTimer(sim.pm)
+    sums = SumTimer(solver, _rate_kernel_name(solver))
+    ev0, st0 = sim.evaluations, sim.step_count
+    rb0 = getattr(sim, "list_rebuilds", 0)
+    t0 = time.perf_counter()
+    try:
+        _advance(sim, steps)
+    finally:
+        wall = time.perf_counter() - t0
+        sums.restore()
+    ev, st = sim.evaluations - ev0, sim.step_count - st0
+    n = sim.fluid.n
+    nf, nv = mean_neighbours(sim)
+    rebuilds = getattr(sim, "list_rebuilds", None)
+    res = {
+        "case": case, "scheme": scheme, "resolution": resolution, "t_start": t_start,
+        "t": sim.t, "steps": st, "fluid_particles": n, "virtual_particles": sim.virtual.n,
+        "mean_fluid_neighbours": round(nf, 2), "mean_virtual_neighbours": round(nv, 2),
+        "evaluations_per_step": ev / st,
+        "list_rebuilds_per_step": (ev / st if rebuilds is None else (rebuilds - rb0) / st),
+        "ms_per_step": 1e3 * wall / st,
+        "particle_evaluations_per_s": n * ev / wall,
+        "particle_steps_per_s": n * st / wall,
+        "simulated_s_per_wall_s": None,
+        "share_fluid_sums": sums.total / wall,
+        "share_scheme_hooks": hooks.total / wall,
+        "share_other": 1.0 - (sums.total + hooks.total) / wall,
+        "peak_rss_mb": round(_rss_mb(), 1),
+        "bytes_per_particle": round((_rss_mb() - rss0) * 2 ** 20 / max(n + sim.virtual.n, 1)),
+        "threads": numba.get_num_threads(), "threading_layer": numba.threading_layer(),
+        "integrator": sim.numerics["integrator"], "wall_s": wall,
+    }
+    res["simulated_s_per_wall_s"] = (sim.t - t_start) / wall if t_start else None
+    if bare:
+        res["bare_loop_particle_evaluations_per_s"] = bare_rate(sim)
+        res["full_over_bare"] = res["particle_evaluations_per_s"] / res["bare_loop_particle_evaluations_per_s"]
+    if startup:
+        res["warm_start_s"] = first_step_time(case, scheme, resolution, cold=False)
+        if cold:
+            res["cold_start_s"] = first_step_time(case, scheme, resolution, cold=True)
+    return res
+
+
+def report(res):
+    """Human-readable lines of a bench result."""
+    lines = [
+        f"{res['case']}/{res['scheme']} H/dx {res['resolution']}, {res['steps']} steps from "
+        f"t = {res['t_start']} s ({res['integrator']}), {res['threads']} threads "
+        f"({res['threading_layer']})",
+        f"particles: {res['fluid_particles']} fluid, {res['virtual_particles']} virtual; mean "
+        f"neighbours {res['mean_fluid_neighbours']} fluid + {res['mean_virtual_neighbours']} virtual",
+        f"per step: {res['evaluations_per_step']:.2f} rate evaluations, "
+        f"{res['list_rebuilds_per_step']:.2f} list rebuilds, {res['ms_per_step']:.2f} ms",
+        f"particle-evaluations/s {res['particle_evaluations_per_s']:.3g}, particle-steps/s "
+        f"{res['particle_steps_per_s']:.3g}",
+        f"share of the step: fluid sums {100 * res['share_fluid_sums']:.0f} %, scheme hooks "
+        f"{100 * res['share_scheme_hooks']:.0f} %, other {100 * res['share_other']:.0f} %",
+        f"peak memory {res['peak_rss_mb']:.0f} MB, {res['bytes_per_particle']} bytes/particle "
+        "above the interpreter",
+    ]
+    if "bare_loop_particle_evaluations_per_s" in res:
+        lines.append(f"bare pair loop {res['bare_loop_particle_evaluations_per_s']:.3g} "
+                     f"particle-evaluations/s; full step / bare loop {res['full_over_bare']:.2f}")
+    if "warm_start_s" in res:
+        lines.append(f"process start to first step: warm cache {res['warm_start_s']:.1f} s"
+                     + (f", cold cache {res['cold_start_s']:.1f} s" if "cold_start_s" in res else ""))
+    return lines
+
+
+def add_arguments(parser):
+    parser.add_argument("case", nargs="?", default="dambreak")
+    parser.add_argument("--scheme", default="liu-shao")
+    parser.add_argument("--resolution", type=int, default=80, help="H/dx (default 80)")
+    parser.add_argument("--steps", type=int, default=100, help="timed steps (default 100)")
+    parser.add_argument("--threads", type=int, default=None, help="numba threads")
+    parser.add_argument("--t-start", type=float, default=None,
+                        help="simulated time of the timed steps' start (dam break: 0.3 s)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--bare", action="store_true",
+                        help="also time the bare pair loop over a prebuilt list")
+    parser.add_argument("--startup", action="store_true",
+                        help="also time process start to first step (warm cache)")
+    parser.add_argument("--cold", action="store_true",
+                        help="with --startup: also with an empty numba cache")
+    parser.add_argument("--fresh", action="store_true", help="recompute the cached start state")
+    parser.add_argument("--json", action="store_true", help="print one JSON object last")
+
+
+def main(args):
+    """Entry from the CLI (``args`` parsed by :func:`add_arguments`)."""
+    from .errors import ConfigError
+    from .params import parse_value
+    if args.steps < 1:
+        raise ConfigError(f"--steps = {args.steps}: must be an integer >= 1")
+    settings = {}
+    for s in args.set:
+        if "=" not in s:
+            raise ConfigError(f"--set {s!r}: expected KEY=VALUE")
+        k, v = s.split("=", 1)
+        settings[k.strip()] = parse_value(v)
+    res = bench(args.case, args.scheme, args.resolution, args.steps, args.threads, settings,
+                args.t_start, args.bare, args.startup, args.cold, args.fresh,
+                say=lambda s: print(s, file=sys.stderr))
+    for line in report(res):
+        print(line)
+    if args.json:
+        print(json.dumps(res))
+    return 0
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser(prog="python -m sphbc.bench", description=__doc__.splitlines()[0])
+    add_arguments(p)
+    sys.exit(main(p.parse_args()))

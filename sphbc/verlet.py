@@ -1,0 +1,146 @@
+"""Verlet pair lists of the fluid sums, kept while no particle has moved far (numba).
+
+A list holds, for every fluid particle, the particles within 2h + skin at its build;
+while the fluid's largest displacement since then, d_f, satisfies 2 d_f <= skin (and
+d_f + d_v <= skin for the virtual set, d_v the virtual particles' largest displacement,
+their count unchanged), every pair closer than 2h now is in it (Verlet 1967; Allen &
+Tildesley, *Computer Simulation of Liquids*, sec. 5.3).  The sums check r < 2h on every
+entry, so a kept list gives the same terms as a fresh search; only the order of the
+additions can differ between rebuilds, and it never depends on the thread count.
+
+Lists are stored in the cell order of their build: fluid particle ``order[k]`` owns the
+entries ``start[k]:start[k + 1]`` of ``index``, which count positions in the same order
+(``vorder`` for the virtual set), so that a sum reads its neighbours from arrays gathered
+into that order, mostly contiguous.  The fluid-fluid list holds each pair once (s > k);
+its transpose (``tstart``, ``tentry``: the entries in which position s is the second
+member) lets each particle collect its share of the pairs in a fixed order.
+"""
+import numpy as np
+from numba import njit, prange
+
+from .neighbours import CellGrid, row_runs
+
+
+@njit(cache=True, parallel=True)
+def _build(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, radius, same_set):
+    """CSR list of the sources (in cell order, ``sx``, ``sy``) within ``radius`` of each
+    query (``qx``, ``qy``, also in their cell order); ``same_set`` keeps only the sources
+    after the query (s > k: each pair once).  Two passes: candidates counted, then hits
+    written and packed."""
+    nq = qx.shape[0]
+    r2max = radius * radius
+    slot = np.zeros(nq + 1, np.int64)
+    for k in prange(nq):
+        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(k, qx, qy, x0, y0, cell, ncx, ncy)
+        if jx_lo <= jx_hi:
+            for jy in range(jy_lo, jy_hi):
+                slot[k + 1] += cell_start[jy * ncx + jx_hi + 1] - cell_start[jy * ncx + jx_lo]
+    for k in range(nq):
+        slot[k + 1] += slot[k]
+    scratch = np.empty(slot[nq], np.int64)
+    start = np.zeros(nq + 1, np.int64)
+    for k in prange(nq):
+        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(k, qx, qy, x0, y0, cell, ncx, ncy)
+        found = 0
+        if jx_lo <= jx_hi:
+            for jy in range(jy_lo, jy_hi):
+                for s in range(cell_start[jy * ncx + jx_lo], cell_start[jy * ncx + jx_hi + 1]):
+                    if same_set and s <= k:
+                        continue
+                    dx = qx[k] - sx[s]
+                    dy = qy[k] - sy[s]
+                    if dx * dx + dy * dy < r2max:
+                        scratch[slot[k] + found] = s
+                        found += 1
+        start[k + 1] = found
+    for k in range(nq):
+        start[k + 1] += start[k]
+    index = np.empty(start[nq], np.int64)
+    for k in prange(nq):
+        n = start[k + 1] - start[k]
+        index[start[k]:start[k + 1]] = scratch[slot[k]:slot[k] + n]
+    return start, index
+
+
+@njit(cache=True)
+def _transpose(start, index, n):
+    """For each position s, the entries e with index[e] == s, in increasing e."""
+    tstart = np.zeros(n + 1, np.int64)
+    for e in range(index.shape[0]):
+        tstart[index[e] + 1] += 1
+    for s in range(n):
+        tstart[s + 1] += tstart[s]
+    fill = tstart[:-1].copy()
+    tentry = np.empty(index.shape[0], np.int64)
+    for e in range(index.shape[0]):
+        s = index[e]
+        tentry[fill[s]] = e
+        fill[s] += 1
+    return tstart, tentry
+
+
+@njit(cache=True)
+def max_displacement(x, y, x_ref, y_ref):
+    """Largest |r - r_ref| over the points."""
+    d2 = 0.0
+    for k in range(x.shape[0]):
+        dx = x[k] - x_ref[k]
+        dy = y[k] - y_ref[k]
+        d2 = max(d2, dx * dx + dy * dy)
+    return np.sqrt(d2)
+
+
+class PairLists:
+    """The fluid-fluid and fluid-virtual lists of one run, rebuilt only when needed.
+
+    ``skin`` is in metres; ``rebuilds`` counts fluid-list builds and ``virtual_rebuilds``
+    fluid-virtual ones (the counters ``sphbc bench`` reports).
+    """
+
+    def __init__(self, support, skin):
+        self.support = float(support)
+        self.skin = float(skin)
+        self.radius = self.support + self.skin
+        self.rebuilds = 0
+        self.virtual_rebuilds = 0
+        self.fx_ref = None
+        self.vx_ref = None
+
+    def _fluid_valid(self, x, y):
+        if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
+            return False
+        self.d_fluid = max_displacement(x, y, self.fx_ref, self.fy_ref)
+        return 2.0 * self.d_fluid <= self.skin
+
+    def _virtual_valid(self, vx, vy):
+        if self.vx_ref is None or self.vx_ref.shape[0] != vx.shape[0]:
+            return False
+        d_v = max_displacement(vx, vy, self.vx_ref, self.vy_ref) if vx.shape[0] else 0.0
+        return self.d_fluid + d_v <= self.skin
+
+    def update(self, x, y, vx, vy):
+        """Make the lists valid for the fluid at (x, y) and the virtual set at (vx, vy)."""
+        if not self._fluid_valid(x, y):
+            grid = CellGrid(x, y, self.radius)
+            self.order = grid.order
+            self.fx_ref, self.fy_ref = x.copy(), y.copy()
+            self.qx = np.ascontiguousarray(x[self.order])
+            self.qy = np.ascontiguousarray(y[self.order])
+            self.start, self.index = _build(self.qx, self.qy, self.qx, self.qy, grid.x0, grid.y0,
+                                            grid.radius, grid.ncx, grid.ncy, grid.cell_start,
+                                            self.radius, True)
+            self.tstart, self.tentry = _transpose(self.start, self.index, x.shape[0])
+            self.d_fluid = 0.0
+            self.vx_ref = None  # indexed by the fluid's cell order: rebuild it too
+            self.rebuilds += 1
+        if not self._virtual_valid(vx, vy):
+            vgrid = CellGrid(vx, vy, self.radius)
+            self.vorder = vgrid.order
+            self.vx_ref, self.vy_ref = vx.copy(), vy.copy()
+            sx = np.ascontiguousarray(vx[self.vorder])
+            sy = np.ascontiguousarray(vy[self.vorder])
+            self.vstart, self.vindex = _build(self.qx, self.qy, sx, sy, vgrid.x0, vgrid.y0,
+                                              vgrid.radius, vgrid.ncx, vgrid.ncy,
+                                              vgrid.cell_start, self.radius, False)
+            self.virtual_rebuilds += 1
+        return self

@@ -1,0 +1,151 @@
+"""Verlet pair lists (sphbc.verlet) and the listed, pair-once sums (fluid_rates_listed):
+the same rates as the formulas summed over every pair while a kept list is valid, the
+lists kept and rebuilt when they should be, and runs that do not depend on the threads."""
+import numba
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from test_physics import C0, DX, G, RHO0, all_pairs_rates, kernels, random_fluid
+
+from sphbc import solver as solver_module
+from sphbc.api import prepare
+from sphbc.kernels import SUPPORT
+from sphbc.neighbours import CellGrid
+from sphbc.physics import fluid_rates, fluid_rates_listed
+from sphbc.verlet import PairLists
+
+
+def listed(pl, fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, dh, wall_pushes_only):
+    x, y, u, v, rho, p, m = fl
+    vx, vy, vu, vv, vuc, vvc, vrho, vp, vm = vs
+    pl.update(x, y, vx, vy)
+    n = x.size
+    drho, ax, ay = np.empty(n), np.empty(n), np.empty(n)
+    fluid_rates_listed(x, y, u, v, rho, p, m, pl.order, pl.start, pl.index, pl.tstart,
+                       pl.tentry, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, pl.vorder, pl.vstart,
+                       pl.vindex, h, kernel_id, C0, RHO0, G, alpha, alpha_virtual, nu, delta,
+                       dh, wall_pushes_only, drho, ax, ay)
+    return drho, ax, ay
+
+
+def unit_steps(rng, n, length):
+    """n displacements of length at most ``length``, random directions."""
+    ang = rng.uniform(0, 2 * np.pi, n)
+    r = length * rng.uniform(0, 1, n)
+    return r * np.cos(ang), r * np.sin(ang)
+
+
+@given(fluid=random_fluid(), kernel_id=kernels, alpha=st.floats(0.0, 2.0),
+       nu=st.sampled_from([0.0, 1e-3]), delta=st.sampled_from([0.0, 0.1]), dh=st.booleans(),
+       wall_pushes_only=st.booleans(), n_virtual=st.integers(0, 40),
+       skin_h=st.floats(0.05, 1.0), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 31))
+def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, dh,
+                                            wall_pushes_only, n_virtual, skin_h, share, seed):
+    """Lists built, then every fluid particle moved by up to half the skin and every virtual
+    one by up to what is left of it: the lists are kept (no rebuild) and the sums equal the
+    formulas over every pair at the new positions, to round-off."""
+    x, y, u, v, rho, p, m, h = fluid
+    rng = np.random.default_rng(seed)
+    vx = rng.uniform(x.min() - 3 * h, x.max() + 3 * h, n_virtual)
+    vy = rng.uniform(y.min() - 3 * h, y.max() + 3 * h, n_virtual)
+    vu, vv, vuc, vvc = (rng.normal(0, 1, n_virtual) for _ in range(4))
+    vrho = RHO0 * (1 + rng.uniform(-0.03, 0.03, n_virtual))
+    vp = rng.uniform(0, 2e4, n_virtual)
+    vm = np.full(n_virtual, RHO0 * DX * DX)
+    skin = skin_h * h
+    pl = PairLists(SUPPORT * h, skin)
+    pl.update(x, y, vx, vy)
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (1, 1)
+    d_f = 0.5 * skin * share * (1 - 1e-9)
+    ddx, ddy = unit_steps(rng, x.size, d_f)
+    x2, y2 = x + ddx, y + ddy
+    d_v = (skin - 2 * d_f) * (1 - 1e-9)  # d_f + d_v <= skin with d_f <= skin / 2
+    vdx, vdy = unit_steps(rng, n_virtual, d_v)
+    vx2, vy2 = vx + vdx, vy + vdy
+    fl = (x2, y2, u, v, rho, p, m)
+    vs = (vx2, vy2, vu, vv, vuc, vvc, vrho, vp, vm)
+    got = listed(pl, fl, vs, h, kernel_id, alpha, alpha, nu, delta, dh, wall_pushes_only)
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (1, 1), "a valid list was rebuilt"
+    hydro = RHO0 * G / C0 ** 2 if dh else 0.0
+    want = all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha, nu, delta, hydro,
+                           wall_pushes_only)
+    for g_, w in zip(got, want):
+        np.testing.assert_allclose(g_, w, rtol=0, atol=1e-10 * (np.abs(w).max() + 1e-300))
+
+
+def test_lists_rebuilt_past_half_the_skin():
+    """One fluid particle moved by just over half the skin rebuilds both lists; a virtual
+    particle moved past the skin less the fluid's move rebuilds the virtual list only."""
+    x, y = np.meshgrid(np.arange(6) * DX, np.arange(6) * DX)
+    x, y = x.ravel(), y.ravel()
+    vx, vy = np.arange(6) * DX, np.full(6, -DX)
+    pl = PairLists(2.6 * DX, 0.4 * DX)
+    pl.update(x, y, vx, vy)
+    x2 = x.copy()
+    x2[7] += 0.2 * DX * (1 + 1e-6)
+    pl.update(x2, y, vx, vy)
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (2, 2)
+    x3 = x2.copy()
+    x3[7] += 0.1 * DX
+    vx3 = vx.copy()
+    vx3[2] += 0.31 * DX
+    pl.update(x3, y, vx3, vy)
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (2, 3)
+    pl.update(x3, y, vx3, np.append(vy, 0.0)[:6])  # same count, no move: kept
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (2, 3)
+    pl.update(x3, y, np.append(vx3, 0.0), np.append(vy, 0.0))  # a new virtual particle
+    assert (pl.rebuilds, pl.virtual_rebuilds) == (2, 4)
+
+
+@pytest.mark.parametrize("integrator", ["pc", "leapfrog"])
+@pytest.mark.parametrize("scheme", ["liu-shao", "mirror"])
+def test_every_stage_of_a_run_sums_like_a_fresh_search(monkeypatch, scheme, integrator):
+    """In a dam break in motion, at every rate evaluation of both stages, the listed sums
+    (lists mostly kept) equal the plain cell-grid sums of a fresh search to round-off."""
+    calls = []
+    inner = solver_module.fluid_rates_listed
+
+    def checked(x, y, u, v, rho, p, m, order, start, index, tstart, tentry, vx, vy, vu, vv,
+                vuc, vvc, vrho, vp, vm, vorder, vstart, vindex, *rest):
+        inner(x, y, u, v, rho, p, m, order, start, index, tstart, tentry, vx, vy, vu, vv, vuc,
+              vvc, vrho, vp, vm, vorder, vstart, vindex, *rest)
+        *params, drho, ax, ay = rest
+        n = x.size
+        ref = [np.empty(n) for _ in range(3)]
+        h = params[0]
+        fluid_rates(x, y, u, v, rho, p, m, CellGrid(x, y, SUPPORT * h).arrays, vx, vy, vu, vv,
+                    vuc, vvc, vrho, vp, vm, CellGrid(vx, vy, SUPPORT * h).arrays, *params, *ref)
+        for got, want in zip((drho, ax, ay), ref):
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-10 * np.abs(want).max())
+        calls.append(1)
+
+    monkeypatch.setattr(solver_module, "fluid_rates_listed", checked)
+    sim, _ = prepare("dambreak", scheme, 10, settings={"integrator": integrator})
+    sim.run(0.15, 0.15)
+    assert sim.status == "completed"
+    assert len(calls) == sim.evaluations
+    assert sim.pairs.rebuilds < sim.evaluations / 3, "the lists were not kept"
+    assert sim.pairs.rebuilds > 1, "the lists were never rebuilt in motion"
+
+
+def _final_state(threads, integrator):
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        sim, _ = prepare("dambreak", "liu-shao", 12, settings={"integrator": integrator})
+        sim.run(0.1, 0.1)
+    finally:
+        numba.set_num_threads(before)
+    f = sim.fluid
+    return sim.step_count, [a.copy() for a in (f.x, f.y, f.u, f.v, f.rho, f.p)]
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
+@pytest.mark.parametrize("integrator", ["pc", "leapfrog"])
+def test_one_and_two_threads_give_identical_runs(integrator):
+    steps1, one = _final_state(1, integrator)
+    steps2, two = _final_state(2, integrator)
+    assert steps1 == steps2
+    for a, b in zip(one, two):
+        assert np.array_equal(a, b), "the sums depend on the thread count"
