@@ -14,4 +14,15 @@ from .particles import ParticleSet  # noqa: E402
 from .registry import hookimpl, load_schemes, register_scheme, unregister_scheme  # noqa: E402
 
 __all__ = ["ConfigError", "Param", "ParticleSet", "PluginError", "SphbcError", "__version__",
-           "hookimpl", "load_schemes", "register_scheme", "unregister_scheme"]
+           "compare", "hookimpl", "load_schemes", "register_scheme", "run", "unregister_scheme"]
+
+
+def __getattr__(name):
+    """``run``, ``compare`` and the ``plots``/``metrics`` modules load on first use, so that
+    ``import sphbc`` stays light (no solver, no matplotlib)."""
+    import importlib
+    if name in ("run", "compare"):
+        return getattr(importlib.import_module(".python_api", __name__), name)
+    if name in ("plots", "metrics", "study"):
+        return importlib.import_module("." + name, __name__)
+    raise AttributeError(f"module 'sphbc' has no attribute {name!r}")

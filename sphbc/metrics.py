@@ -1,28 +1,61 @@
 """Measurements on output datasets (PHYSICS.md's definitions).  Inputs are xarray
 Datasets written by sphbc (one run); all results are plain floats."""
 import json
+import logging
 import math
+import os
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
-from pathlib import Path
-
 from .geometry import Wall, distance_to_walls, inside_obstacles, tank
 
-# reference series: the ones this project extracted itself (studies/reference, in the source
-# tree of the README's editable install) and the shared data read in place beside the
-# checkout (../shared/reference: taken from other repositories, never committed here)
-REFERENCE_DIR = Path(__file__).resolve().parent.parent / "studies" / "reference"
-SHARED_REFERENCE_DIR = Path(__file__).resolve().parent.parent.parent / "shared" / "reference"
+# The series this project extracted itself ship with the package (sphbc/reference, package
+# data).  The experiments and published curves taken from other repositories are never
+# redistributed: they are read from SPHBC_REFERENCE_DIR, by default ../shared/reference
+# beside the checkout when the package runs from one.
+REFERENCE_DIR = Path(str(resources.files("sphbc") / "reference"))
+_CHECKOUT = Path(__file__).resolve().parent.parent
+REFERENCE_ENV = "SPHBC_REFERENCE_DIR"
+
+
+def shared_reference_dir():
+    """SPHBC_REFERENCE_DIR, else ../shared/reference beside the checkout, else None."""
+    if os.environ.get(REFERENCE_ENV):
+        return Path(os.environ[REFERENCE_ENV]).expanduser()
+    beside = _CHECKOUT.parent / "shared" / "reference"
+    return beside if (_CHECKOUT / "pyproject.toml").is_file() and beside.is_dir() else None
+
+
+SHARED_REFERENCE_DIR = shared_reference_dir()  # as at import; reference_path reads it anew
 
 
 def reference_path(name):
-    """The file of reference series ``name`` (studies/reference, else ../shared/reference),
-    or None where neither has it."""
-    for folder in (REFERENCE_DIR, SHARED_REFERENCE_DIR):
-        if (folder / name).is_file():
+    """The file of reference series ``name`` (the package's own, else the reference
+    directory), or None where neither has it."""
+    for folder in (REFERENCE_DIR, shared_reference_dir()):
+        if folder is not None and (folder / name).is_file():
             return folder / name
     return None
+
+
+ABSENT = "reference absent"
+_absent_said = set()
+
+
+def reference_absent(name):
+    """Say once per process, in one line on stderr, that series ``name`` was not found;
+    return the text that stands in the metrics table instead of a number."""
+    if name not in _absent_said:
+        _absent_said.add(name)
+        where = shared_reference_dir()
+        logging.getLogger("sphbc").warning(
+            f"sphbc: {ABSENT}: {name} (not in the package or in "
+            f"{REFERENCE_ENV}={where or 'unset'}): left out of metrics and figures")
+    return ABSENT
+
+
 # TrixiParticles' own WCSPH result at P1's height (0.160 m), by H/dx (studies/RESULTS.md)
 TRIXIPARTICLES_P1 = {n: f"trixiparticles_WCSPH_H{n}_S4.csv" for n in (40, 80)}
 

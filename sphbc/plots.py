@@ -1,4 +1,7 @@
-"""Figures (matplotlib, PNG) for one run or a combined study file.
+"""Figures (matplotlib) of one run or a combined study: each function takes the dataset
+(``sphbc.run``, ``sphbc.compare`` or a file opened with xarray), returns the Figure and
+writes it only when given a path.  Figures are built without pyplot, so nothing is left
+open and a notebook shows the returned Figure once.
 
 * ``probes.png`` -- p* = p/(rho0 g H) against t* = t sqrt(g/H) at every probe, one line per
   scheme, over Buchner's experiment and Marrone et al.'s delta-SPH (H/dx = 40) where the
@@ -13,14 +16,11 @@ import json
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from . import metrics as M  # noqa: E402
+from . import metrics as M
 
 PSTAR_RANGE = (-1.0, 2.5)  # probe axes are clipped here so that one-sample spikes keep the curves readable
 REFS = {"P1": ("buchner2002_P1.csv", "marrone2011_deltaSPH_P1.csv"),
@@ -33,13 +33,41 @@ def _runs(ds):
     """[(scheme, single-run view)] for a run or a study dataset."""
     if "scheme" in ds.dims:
         return [(str(s), ds.sel(scheme=s)) for s in ds["scheme"].values]
+    if "scheme" in ds.coords:  # one scheme selected from a study
+        return [(str(ds["scheme"].values), ds)]
     return [(ds.attrs["scheme"], ds)]
 
 
-def probe_figure(ds, path):
+def _reference(name, absent):
+    """The series ``name`` ({column: array}), or None, noting ``name`` in ``absent``."""
+    path = M.reference_path(name)
+    if path is None:
+        M.reference_absent(name)
+        absent.append(name)
+        return None
+    return M.read_reference(path)
+
+
+def _say_absent(ax, absent):
+    """One line in the panel naming the reference series that were not found."""
+    if absent:
+        ax.text(0.99, 0.02, f"{M.ABSENT}: " + ", ".join(absent), transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=7, color="tab:red")
+
+
+def _finish(fig, path):
+    """Save to ``path`` if given; return the Figure."""
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
+
+
+def probe_figure(ds, path=None):
+    """p* against t* at every probe, one line per scheme, over the reference series."""
     g, H, rho0 = float(ds.attrs["g"]), float(ds.attrs["H"]), float(ds.attrs["rho0"])
     probes = [str(p) for p in ds["probe"].values]
-    fig, axes = plt.subplots(len(probes), 1, figsize=(9, 2.6 * len(probes)), squeeze=False)
+    fig = Figure(figsize=(9, 2.6 * len(probes)))
+    axes = fig.subplots(len(probes), 1, squeeze=False)
     tstar = ds["probe_time"].values * math.sqrt(g / H)
     for ax, probe in zip(axes[:, 0], probes):
         for name, run in _runs(ds):
@@ -50,28 +78,28 @@ def probe_figure(ds, path):
             if own is not None and np.isfinite(own).any():  # the scheme's own, same colour
                 ax.plot(tstar, own / (rho0 * g * H), ":", lw=0.8, color=line.get_color(),
                         label=f"{name} (own: probe_p_scheme)")
-        exp_file, sph_file = REFS.get(probe, (None, None))
-        exp_path = M.reference_path(exp_file) if exp_file else None
-        if ds.attrs.get("case") == "dambreak" and exp_path:
-            exp = M.read_reference(exp_path)
-            ax.plot(exp["t_nd"], exp["p_nd"], "k.", ms=3, label="Buchner 2002 (exp.)")
-            sph_path = M.reference_path(sph_file)
-            if sph_path:
-                sph = M.read_reference(sph_path)
+        absent = []
+        if ds.attrs.get("case") == "dambreak" and probe in REFS:
+            exp_file, sph_file = REFS[probe]
+            exp = _reference(exp_file, absent)
+            if exp:
+                ax.plot(exp["t_nd"], exp["p_nd"], "k.", ms=3, label="Buchner 2002 (exp.)")
+            sph = _reference(sph_file, absent)
+            if sph:
                 ax.plot(sph["t_nd"], sph["p_H_dx40"], "k--", lw=0.8,
                         label="Marrone et al. 2011, H/dx 40")
             second, label = SECOND_EXPERIMENT.get(probe, (None, None))
-            if second and M.reference_path(second):
-                other = M.read_reference(M.reference_path(second))
+            other = _reference(second, absent) if second else None
+            if other:
                 ax.plot(other["t_nd"], other["p_nd"], color="0.5", lw=0.6, label=label)
             if probe == "P1":  # another code at the same height and (if it has it) resolution
                 n = int(ds.attrs["resolution"])
                 n = n if n in M.TRIXIPARTICLES_P1 else 40
-                trixi = M.reference_path(M.TRIXIPARTICLES_P1[n])
-                if trixi:
-                    code = M.read_reference(trixi)
+                code = _reference(M.TRIXIPARTICLES_P1[n], absent)
+                if code:
                     ax.plot(code["t_nd"], code["p_nd"], color="tab:brown", lw=0.8,
                             label=f"TrixiParticles WCSPH, H/dx {n} (SPH)")
+        _say_absent(ax, absent)
         ax.set_ylabel(f"{probe}: p / (rho0 g H)")
         lo, hi = PSTAR_RANGE
         values = np.concatenate([ds[v].sel(probe=probe).values.ravel() / (rho0 * g * H)
@@ -83,20 +111,29 @@ def probe_figure(ds, path):
         ax.legend(fontsize=7, loc="upper left")
     axes[-1, 0].set_xlabel("t sqrt(g/H)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, path)
 
 
-def snapshot_figure(ds, times, path):
+def default_times(ds):
+    """Snapshot times at a third, two thirds and the end of the run."""
+    t = ds["time"].values
+    return [float(t[len(t) // 3]), float(t[2 * len(t) // 3]), float(t[-1])]
+
+
+def snapshot_figure(ds, times=None, path=None):
+    """Particles coloured by p*, one row per scheme, one column per time and a last column
+    zoomed on the lower-right corner (at the last time)."""
+    times = default_times(ds) if times is None else list(times)
     g, H, rho0 = float(ds.attrs["g"]), float(ds.attrs["H"]), float(ds.attrs["rho0"])
     L = float(ds.attrs["tank_length"])
     runs = _runs(ds)
     ncol = len(times) + 1
     y_top = 1.5 * H
     ratios = [L / y_top] * len(times) + [1.0]
-    fig, axes = plt.subplots(len(runs), ncol, figsize=(1.1 * sum(ratios) + 1.5, 1.3 * len(runs) + 0.4),
-                             squeeze=False, gridspec_kw={"width_ratios": ratios})
+    # each panel is 1.1 in per unit of width ratio and, at equal aspect, 1.1 in high; a row
+    # also holds its title and tick labels, so the axes fill the width (no empty margin)
+    fig = Figure(figsize=(1.1 * sum(ratios) + 1.3, 1.35 * len(runs) + 0.3), layout="constrained")
+    axes = fig.subplots(len(runs), ncol, squeeze=False, gridspec_kw={"width_ratios": ratios})
     for r, (name, run) in enumerate(runs):
         for c in range(ncol):
             t = times[min(c, len(times) - 1)]
@@ -120,22 +157,21 @@ def snapshot_figure(ds, times, path):
                         va="center", fontsize=7)
             ax.tick_params(labelsize=6)
     fig.colorbar(sc, ax=axes, shrink=0.8, label="p / (rho0 g H)")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, path)
 
 
 MARTIN_MOYCE = {"a1p125in": "Martin & Moyce 1952, a = 1.125 in",
                 "a2p25in": "Martin & Moyce 1952, a = 2.25 in"}
 
 
-def front_figure(ds, path):
+def front_figure(ds, path=None):
     """Surge front in Martin & Moyce's variables, up to where it reaches the far wall."""
     g = float(ds.attrs["g"])
     a = float(json.loads(ds.attrs["case_params"])["column_width"])
     L, dx, H = float(ds.attrs["tank_length"]), float(ds.attrs["dx"]), float(ds.attrs["H"])
     T = ds["probe_time"].values * math.sqrt(2.0 * g / a)
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
     T_max = 0.0
     for name, run in _runs(ds):
         front = run["front_x"].values
@@ -143,23 +179,22 @@ def front_figure(ds, path):
         end = int(hit.argmax()) + 1 if hit.any() else len(front)
         ax.plot(T[:end], front[:end] / a, lw=1.0, label=name)
         T_max = max(T_max, T[end - 1])
+    absent = []
     for key, label in MARTIN_MOYCE.items():
-        ref_file = M.reference_path(f"martin_moyce1952_surge_{key}.csv")
-        if ref_file:
-            ref = M.read_reference(ref_file)
+        ref = _reference(f"martin_moyce1952_surge_{key}.csv", absent)
+        if ref:
             ax.plot(ref["T"], ref["Z"], "o" if "1p125" in key else "s", mfc="none", ms=4,
                     color="k", label=label)
+    _say_absent(ax, absent)
     ax.set_xlim(0.0, 1.1 * T_max)
     ax.set_ylim(0.0, 1.1 * L / a)
     ax.set_xlabel("T = t sqrt(2 g / a)")
     ax.set_ylabel("Z = front x / a")
-    ax.set_title(f"surge front up to the wall impact, a = column width = {a:g} m, "
+    ax.set_title(f"surge front up to the wall impact\na = column width = {a:g} m, "
                  f"H/a = {H / a:g} (Martin & Moyce: 2)", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, path)
 
 
 def plot_file(nc_path, out_dir=None, times=None):
@@ -168,11 +203,10 @@ def plot_file(nc_path, out_dir=None, times=None):
     out = Path(out_dir or Path(nc_path).parent)
     out.mkdir(parents=True, exist_ok=True)
     stem = Path(nc_path).stem
-    t = ds["time"].values
-    if times is None:
-        times = [t[len(t) // 3], t[2 * len(t) // 3], t[-1]]
-    paths = [probe_figure(ds, out / f"{stem}-probes.png"),
-             snapshot_figure(ds, list(times), out / f"{stem}-snapshots.png")]
+    paths = [out / f"{stem}-probes.png", out / f"{stem}-snapshots.png"]
+    probe_figure(ds, paths[0])
+    snapshot_figure(ds, times, paths[1])
     if "column_width" in json.loads(ds.attrs.get("case_params", "{}")):
-        paths.append(front_figure(ds, out / f"{stem}-front.png"))
+        paths.append(out / f"{stem}-front.png")
+        front_figure(ds, paths[-1])
     return paths

@@ -126,13 +126,18 @@ def _p1_metrics(ds, var, prefix):
     if ds.attrs["case"] == "dambreak":  # Buchner's windows
         row[prefix + "first_max"] = M.window_max(t, p1, 2.0, 4.0)[0]
     trixi = M.TRIXIPARTICLES_P1.get(int(ds.attrs["resolution"]))
-    # reference files: :func:`sphbc.metrics.reference_path` (NaN where none is found)
+    # reference files: :func:`sphbc.metrics.reference_path`; a missing one reads
+    # "reference absent" (said once on stderr), a run shorter than t* 5.6 NaN
     for column, name in (("rms_2_5.6", "buchner2002_P1.csv"),
                          ("rms_lobovsky", "lobovsky2014_H300_sensor4.csv"),
                          ("rms_trixiparticles", trixi)):
         row[prefix + column] = math.nan
-        ref_file = M.reference_path(name) if name else None
-        if ds.attrs["case"] == "dambreak" and t[-1] >= 5.6 and ref_file:
+        if ds.attrs["case"] != "dambreak" or not name:
+            continue
+        ref_file = M.reference_path(name)
+        if ref_file is None:
+            row[prefix + column] = M.reference_absent(name)
+        elif t[-1] >= 5.6:
             ref = M.read_reference(ref_file)
             row[prefix + column] = M.rms_against(t, p1, ref["t_nd"], ref["p_nd"])
     return row

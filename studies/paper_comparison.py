@@ -114,7 +114,7 @@ def _run_configs(configs):
 
 
 def _reference(name):
-    """A reference curve (studies/reference or ../shared/reference) as {column: array}."""
+    """A reference curve (sphbc/reference or SPHBC_REFERENCE_DIR) as {column: array}."""
     from sphbc.metrics import read_reference, reference_path
     return read_reference(reference_path(name))
 
