@@ -106,6 +106,17 @@ class DynamicBoundary:
         vs.p = pressure_array(vs.rho, sim.rho0, sim.c0)
 
 
+    @hookimpl
+    def sphbc_boundary_state(self, sim):
+        """The wall density and its last rate (a resumed run continues from them)."""
+        return {"rho": self.virtual.rho, "rate": self.rate}
+
+    @hookimpl
+    def sphbc_boundary_restore(self, sim, state):
+        self.rate = np.array(state["rate"], dtype=np.float64)
+        self.virtual.rho = np.ascontiguousarray(state["rho"], dtype=np.float64)
+        self.virtual.p = pressure_array(self.virtual.rho, sim.rho0, sim.c0)
+
 PARAMS = {
     "min_density": Param("rho0", "floor of the wall particles' density after each "
                          "integration: rho0 (DualSPHysics: stops the walls absorbing fluid, "

@@ -318,7 +318,7 @@ class LiuShao:
         self.startup_kept = (self.coef * sim.c0 ** 2 * f_of_q(y0 / (0.75 * sim.h)) / y0
                              if self.startup_guard == "wall-distance" else np.inf)
         reach = np.sqrt((1.5 * sim.h) ** 2 + dx ** 2)
-        self.carrier_grid = CellGrid(self.carriers["x"], self.carriers["y"], reach)
+        self.carrier_reach = reach
 
         # virtual particles: type 1 (row on the wall) and type 2 rows behind it
         cols = {k: [] for k in ("x", "y", "nx", "ny", "kind", "corner", "mx", "my", "weight",
@@ -488,7 +488,10 @@ class LiuShao:
     def sphbc_boundary_forces(self, sim, ax, ay):
         f = sim.fluid
         c = self.carriers
-        nb = self.carrier_grid.query(f.x, f.y)
+        # the fluid near the carriers, from a candidate list the run keeps within its
+        # Verlet skin (the same neighbours as a fresh search)
+        nb = sim.kept_query("liu-shao:carriers", self.carrier_reach).query(c["x"], c["y"],
+                                                                             f.x, f.y)
         repulsion(f.x, f.y, nb.start, nb.index, c["x"], c["y"], c["nx"], c["ny"], c["tx"],
                   c["ty"], c["ds"], c["back"], c["fwd"], self.coef * sim.c0 ** 2, sim.h,
                   self.direction == "normal", self.ramp(sim.stage_time), self.startup_kept,

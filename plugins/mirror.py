@@ -179,6 +179,15 @@ class MirrorGhosts:
             f.u[sel], f.v[sel] = self._reflected_velocity(f.u[sel], f.v[sel], n,
                                                           self.crossing_restitution)
 
+    @hookimpl
+    def sphbc_boundary_state(self, sim):
+        """The reflection count so far (written to the output; a resumed run goes on)."""
+        return {"reflections": self.reflections}
+
+    @hookimpl
+    def sphbc_boundary_restore(self, sim, state):
+        self.reflections = int(state["reflections"])
+
     def _reflected_velocity(self, u, v, n, restitution=1.0):
         """Velocity mirrored across a wall of unit normal n: the normal part reversed and
         scaled by ``restitution`` (1: the image's velocity), the tangential part kept

@@ -23,7 +23,10 @@ in place only where a hook says so), ``sim.walls`` (list of
 ``sim.step_count``, ``sim.evaluations`` (rate evaluations so far: two a step, one with
 ``numerics.integrator = leapfrog``),
 ``sim.stage_time`` (time of the stage being evaluated),
-``sim.last_dt``, ``sim.support`` (2h) and ``sim.fluid_grid``
+``sim.last_dt``, ``sim.support`` (2h), ``sim.kept_query(name, radius)`` (a
+:class:`sphbc.verlet.KeptQuery` the run keeps for the scheme: neighbour queries among
+moving points answered from candidate lists kept within the Verlet skin) and
+``sim.fluid_grid``
 (:class:`sphbc.neighbours.CellGrid` of the fluid at the stage being evaluated,
 built at its first use in the evaluation, cell size 2h: ``sim.fluid_grid.query(px, py)`` gives the fluid neighbours of
 any points).
@@ -55,6 +58,8 @@ BOUNDARY_HOOKS = (
     "sphbc_boundary_forces",
     "sphbc_boundary_integrate",
     "sphbc_boundary_correct",
+    "sphbc_boundary_state",
+    "sphbc_boundary_restore",
     "sphbc_wall_pressure",
 )
 OBSERVER_HOOKS = ("sphbc_run_start", "sphbc_step_end", "sphbc_run_end", "sphbc_output_attrs")
@@ -153,6 +158,25 @@ def sphbc_boundary_correct(sim):
     ``sim.last_dt`` is the step just taken.  May change ``sim.fluid`` arrays in place (e.g. a scheme's own
     post-step constraint).  Called once per step, before the observers.
     Return value ignored.
+    """
+
+
+@hookspec(firstresult=True)
+def sphbc_boundary_state(sim):
+    """The scheme's own state that a resumed run needs to continue exactly (optional).
+
+    Return a dict {name: numpy array or number} (or None: no state), e.g. a wall density
+    that evolves by continuity and its last rate, or a counter written to the output.
+    Fixed data made in ``sphbc_boundary_setup`` is not state: setup runs again on resume.
+    Called at each checkpoint (a snapshot time, after ``sphbc_step_end``).
+    """
+
+
+@hookspec
+def sphbc_boundary_restore(sim, state):
+    """Set the scheme's state from the dict its ``sphbc_boundary_state`` returned
+    (optional).  Called on resume after ``sphbc_boundary_setup`` and after the core has
+    restored ``sim.fluid``, before the first step.  Return value ignored.
     """
 
 

@@ -114,8 +114,21 @@ class CellGrid:
         else:
             self.x0 = self.y0 = 0.0
             self.ncx = self.ncy = 1
-        self.cell_start, self.order = _bin(self.x, self.y, self.x0, self.y0,
-                                           self.radius, self.ncx, self.ncy)
+
+    @cached_property
+    def _binned(self):
+        """(cell_start, order), binned at first use."""
+        return _bin(self.x, self.y, self.x0, self.y0, self.radius, self.ncx, self.ncy)
+
+    @property
+    def cell_start(self):
+        """Start of each cell's run in ``order`` (CSR over cells, len ncx * ncy + 1)."""
+        return self._binned[0]
+
+    @property
+    def order(self):
+        """The source indices in cell order."""
+        return self._binned[1]
 
     @cached_property
     def _sorted_xy(self):

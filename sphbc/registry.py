@@ -192,6 +192,18 @@ class ReturnChecks:
         return (yield from self._call("sphbc_boundary_correct"))
 
     @hookimpl(wrapper=True)
+    def sphbc_boundary_state(self, sim):
+        state = yield from self._call("sphbc_boundary_state")
+        if state is not None and not isinstance(state, dict):
+            raise self._error("sphbc_boundary_state", f"a {type(state).__name__}, expected "
+                              "a dict or None")
+        return state
+
+    @hookimpl(wrapper=True)
+    def sphbc_boundary_restore(self, sim, state):
+        return (yield from self._call("sphbc_boundary_restore"))
+
+    @hookimpl(wrapper=True)
     def sphbc_boundary_sources(self, sim):
         virtual = yield from self._call("sphbc_boundary_sources")
         if virtual is None:

@@ -30,10 +30,10 @@ from .eos import pressure_array
 from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
-from .particles import ParticleSet
+from .particles import FIELDS, ParticleSet
 from .physics import fluid_rates_listed
 from .registry import add_observer, run_manager
-from .verlet import PairLists
+from .verlet import FluidGrid, KeptQuery, PairLists
 
 
 class Diverged(Exception):
@@ -71,6 +71,7 @@ class Simulation:
         self.virtual = ParticleSet.empty()
         self.pairs = PairLists(self.support, self.numerics["skin"] * self.h)
         self._fluid_grid = None
+        self._kept_queries = {}  # the fluid grid's kept candidate lists, by query size
         self._rates = None  # leapfrog: (drho, ax, ay) of the last evaluation
         self.pm = run_manager(scheme_name, scheme_plugin, observers)
         self.hook = self.pm.hook
@@ -82,15 +83,31 @@ class Simulation:
     # ------------------------------------------------------------------ rates
     @property
     def fluid_grid(self):
-        """CellGrid (cell 2h) of the fluid at the stage being evaluated, built at first use."""
+        """CellGrid (cell 2h) of the fluid at the stage being evaluated, made at first use;
+        its queries reuse kept candidate lists (:class:`sphbc.verlet.FluidGrid`)."""
         if self._fluid_grid is None:
             f = self.fluid
-            self._fluid_grid = CellGrid(f.x, f.y, self.support)
+            self._fluid_grid = FluidGrid(f.x, f.y, self.support, self._kept_queries,
+                                         self.numerics["skin"] * self.h)
         return self._fluid_grid
 
     @fluid_grid.setter
     def fluid_grid(self, grid):
         self._fluid_grid = grid
+
+    def kept_query(self, name, radius):
+        """The :class:`sphbc.verlet.KeptQuery` of radius ``radius`` this run keeps under
+        ``name`` for a scheme (skin ``numerics.skin`` h), reset with the run's lists."""
+        kq = self._kept_queries.get(name)
+        if kq is None or kq.radius != float(radius):
+            kq = self._kept_queries[name] = KeptQuery(radius, self.numerics["skin"] * self.h)
+        return kq
+
+    def reset_lists(self):
+        """Forget every kept list (the next evaluation searches afresh).  Done at each
+        snapshot time, so that a run resumed from a checkpoint sums in the same order."""
+        self.pairs.reset()
+        self._kept_queries.clear()
 
     @property
     def list_rebuilds(self):
@@ -231,6 +248,41 @@ class Simulation:
                                  METHODS[method], add_self=True)
         f.rho = vals[0].copy()
 
+    # ------------------------------------------------------------- checkpoint
+    def checkpoint_state(self):
+        """What a resumed run needs to continue exactly, as {name: array or number}: the
+        fluid in float64, time, counters, the step's dt and acceleration bound, the
+        leapfrog rates and the scheme's own state (``sphbc_boundary_state``)."""
+        f = self.fluid
+        state = {f"fluid/{k}": np.array(getattr(f, k)) for k in FIELDS + ("id", "kind")}
+        state.update({"t": self.t, "step_count": self.step_count,
+                      "evaluations": self.evaluations, "last_dt": self.last_dt,
+                      "max_accel": self.max_accel, "stage_time": self.stage_time})
+        if self._rates is not None:
+            for k, a in zip(("drho", "ax", "ay"), self._rates):
+                state[f"rates/{k}"] = a.copy()
+        scheme = self.hook.sphbc_boundary_state(sim=self) or {}
+        for k, v in scheme.items():
+            state[f"scheme/{k}"] = np.array(v)
+        return state
+
+    def restore_state(self, state):
+        """Set the run to a :meth:`checkpoint_state` (after ``sphbc_boundary_setup``)."""
+        f = self.fluid
+        for k in FIELDS + ("id", "kind"):
+            setattr(f, k, np.ascontiguousarray(state[f"fluid/{k}"]))
+        self.t = float(state["t"])
+        self.step_count = int(state["step_count"])
+        self.evaluations = int(state["evaluations"])
+        self.last_dt = float(state["last_dt"])
+        self.max_accel = float(state["max_accel"])
+        self.stage_time = float(state["stage_time"])
+        self._rates = (tuple(np.array(state[f"rates/{k}"]) for k in ("drho", "ax", "ay"))
+                       if "rates/drho" in state else None)
+        self.reset_lists()
+        scheme = {k[len("scheme/"):]: v for k, v in state.items() if k.startswith("scheme/")}
+        self.hook.sphbc_boundary_restore(sim=self, state=scheme)
+
     def check_state(self):
         """Return None, or the divergence reason: nan, speed or density."""
         f = self.fluid
@@ -244,8 +296,9 @@ class Simulation:
         return None
 
     # -------------------------------------------------------------------- run
-    def run(self, t_end, dt_out, progress=None):
-        """Run to t_end, landing on every snapshot time k*dt_out.  Returns the status string."""
+    def run(self, t_end, dt_out, progress=None, restore=None):
+        """Run to t_end, landing on every snapshot time k*dt_out.  Returns the status string.
+        ``restore``: a :meth:`checkpoint_state` to continue from (a resumed run)."""
         self.t_end = float(t_end)
         n_out = int(math.floor(t_end / dt_out + 1e-9))
         out_times = [k * dt_out for k in range(1, n_out + 1)]
@@ -254,6 +307,8 @@ class Simulation:
         self.output_times = [0.0] + [t for t in out_times if t <= n_out * dt_out + 1e-12]
         start = time.perf_counter()
         self.hook.sphbc_boundary_setup(sim=self)
+        if restore is not None:
+            self.restore_state(restore)
         status = "completed"
         self.hook.sphbc_run_start(sim=self)
         try:
@@ -273,6 +328,8 @@ class Simulation:
                     if reason:
                         raise Diverged(f"diverged: {reason} at t={self.t:.6g}")
                     self.hook.sphbc_step_end(sim=self)
+                    if landing:
+                        self.reset_lists()
                     if progress is not None:
                         progress(self.t)
         except Diverged as exc:

@@ -106,6 +106,11 @@ class PairLists:
         self.fx_ref = None
         self.vx_ref = None
 
+    def reset(self):
+        """Forget the lists: the next :meth:`update` builds both."""
+        self.fx_ref = None
+        self.vx_ref = None
+
     def _fluid_valid(self, x, y):
         if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
             return False
@@ -144,3 +149,99 @@ class PairLists:
                                               vgrid.cell_start, self.radius, False)
             self.virtual_rebuilds += 1
         return self
+
+
+@njit(cache=True, parallel=True)
+def _filter(start, index, qx, qy, sx, sy, radius):
+    """The entries of a candidate CSR list strictly closer than ``radius``, order kept."""
+    nq = qx.shape[0]
+    r2max = radius * radius
+    count = np.zeros(nq + 1, np.int64)
+    for i in prange(nq):
+        c = 0
+        for e in range(start[i], start[i + 1]):
+            j = index[e]
+            dx = qx[i] - sx[j]
+            dy = qy[i] - sy[j]
+            if dx * dx + dy * dy < r2max:
+                c += 1
+        count[i + 1] = c
+    for i in range(nq):
+        count[i + 1] += count[i]
+    out = np.empty(count[nq], np.int64)
+    for i in prange(nq):
+        w = count[i]
+        for e in range(start[i], start[i + 1]):
+            j = index[e]
+            dx = qx[i] - sx[j]
+            dy = qy[i] - sy[j]
+            if dx * dx + dy * dy < r2max:
+                out[w] = j
+                w += 1
+    return count, out
+
+
+class KeptQuery:
+    """:meth:`sphbc.neighbours.CellGrid.query` answered from a kept candidate list.
+
+    The candidates (within ``radius + skin``) are searched afresh only when the sources or
+    the queries changed in number, or their largest displacements since the search add up
+    to more than ``skin``; every answer is then filtered to strictly closer than
+    ``radius``, so it holds exactly the neighbours a fresh search finds (in the order of
+    the search that made the candidates).
+    """
+
+    def __init__(self, radius, skin):
+        self.radius = float(radius)
+        self.skin = float(skin)
+        self.ref = None
+        self.exclude_self = False
+        self.searches = 0
+
+    def _valid(self, sx, sy, qx, qy):
+        if self.ref is None:
+            return False
+        rsx, rsy, rqx, rqy = self.ref
+        if rsx.shape != sx.shape or rqx.shape != qx.shape:
+            return False
+        d = max_displacement(sx, sy, rsx, rsy) if sx.size else 0.0
+        if qx.size:
+            d += max_displacement(qx, qy, rqx, rqy)
+        return d <= self.skin
+
+    def query(self, sx, sy, qx, qy, exclude_self=False):
+        """Neighbours (CSR :class:`sphbc.neighbours.Neighbours`) among (sx, sy) of each
+        query point (``exclude_self``: as CellGrid.query)."""
+        from .neighbours import Neighbours
+        sx = np.ascontiguousarray(sx, dtype=np.float64)
+        sy = np.ascontiguousarray(sy, dtype=np.float64)
+        qx = np.ascontiguousarray(qx, dtype=np.float64)
+        qy = np.ascontiguousarray(qy, dtype=np.float64)
+        if not self._valid(sx, sy, qx, qy) or self.exclude_self != exclude_self:
+            self.ref = (sx.copy(), sy.copy(), qx.copy(), qy.copy())
+            self.exclude_self = exclude_self
+            search = CellGrid(sx, sy, self.radius + self.skin)
+            self.cand = search.query(qx, qy, exclude_self)
+            self.searches += 1
+        start, index = _filter(self.cand.start, self.cand.index, qx, qy, sx, sy, self.radius)
+        return Neighbours(start, index)
+
+
+class FluidGrid(CellGrid):
+    """``sim.fluid_grid``: the fluid's CellGrid (cell 2h) whose :meth:`query` answers from
+    the run's kept candidate lists (one :class:`KeptQuery` per query size), so that a
+    scheme asking every evaluation for the fluid around the same fixed points pays a
+    filter instead of a search.  The answer holds the same neighbours as
+    :meth:`CellGrid.query`; their order is that of the search that made the candidates."""
+
+    def __init__(self, x, y, radius, kept, skin):
+        super().__init__(x, y, radius)
+        self._kept = kept
+        self._skin = skin
+
+    def query(self, qx, qy, exclude_self=False):
+        key = (np.size(qx), bool(exclude_self))
+        kq = self._kept.get(key)
+        if kq is None:
+            kq = self._kept[key] = KeptQuery(self.radius, self._skin)
+        return kq.query(self.x, self.y, qx, qy, exclude_self)
