@@ -64,6 +64,7 @@ CROSSING_TOL = 1e-9 * DX          # a particle this far behind a wall line has c
 STILL_WATER_TSTAR = 1.0           # run length t* = t sqrt(g/H), the case's settling damping on
 STILL_WATER_RMS = 0.03            # RMS of (p - rho0 g (eta - y)) / (rho0 g H)
 SYMMETRY_STEPS = 20
+SYMMETRY_MIN_STEPS = 10           # a divergence at or before this step fails the symmetry checks
 SYMMETRY_TOL = 1e-9               # in units of dx, sqrt(gH) and rho0
 ROUND_OFF = 1e-10                 # relative, momentum sums and reproduced fields
 # no shrinking: a failing multi-step example is reported as found (shrinking one costs
@@ -473,7 +474,9 @@ def _compare(a, b, what, mirror_x=None):
 
 def _lockstep(sims):
     """Step both runs with the first one's dt; return their states after 20 steps, or
-    after the last step before both diverged (they must diverge at the same step)."""
+    after the last step before both diverged (they must diverge at the same step, and not
+    in the first :data:`SYMMETRY_MIN_STEPS`: a scheme that blows up at once compares two
+    initial states, equal by construction)."""
     for _ in range(SYMMETRY_STEPS):
         before = [_state(sim) for sim in sims]
         dt = sims[0].next_dt()
@@ -481,6 +484,9 @@ def _lockstep(sims):
         if any(reasons):
             assert reasons[0] == reasons[1], (f"only one run diverged at step "
                                               f"{sims[0].step_count}: {reasons}")
+            assert sims[0].step_count > SYMMETRY_MIN_STEPS, (
+                f"both runs diverged ({reasons[0]}) at step {sims[0].step_count} of "
+                f"{SYMMETRY_STEPS}, nothing to compare")
             return before
     return [_state(sim) for sim in sims]
 
@@ -488,8 +494,9 @@ def _lockstep(sims):
 def reflection_symmetry(sut, data):
     """Reflecting the whole problem left-right (walls and a random fluid state at least
     dx/2 from the walls, x -> L - x, u -> -u) reflects the result: after 20 steps (the
-    same dt in both runs; guards relaxed; if they diverge, at the same step and compared
-    before it) positions, velocities and densities agree to 1e-9 (dx, sqrt(gH), rho0)."""
+    same dt in both runs; guards relaxed; if they diverge, at the same step after step 10
+    and compared before it) positions, velocities and densities agree to 1e-9 (dx,
+    sqrt(gH), rho0)."""
     geometry = data.draw(wall_geometries(supported_kinds(sut)), label="geometry")
     fluid = data.draw(fluid_states(geometry, min_distance=0.5), label="fluid")
     mirrored = fluid.copy()
@@ -503,8 +510,8 @@ def reflection_symmetry(sut, data):
 def permutation_invariance(sut, data):
     """Permuting the fluid particles' order (a random state at least dx/2 from the
     walls) does not change the result: after 20 steps (same dt; guards relaxed; if they
-    diverge, at the same step and compared before it) every particle, matched by id,
-    agrees to 1e-9 (dx, sqrt(gH), rho0)."""
+    diverge, at the same step after step 10 and compared before it) every particle,
+    matched by id, agrees to 1e-9 (dx, sqrt(gH), rho0)."""
     geometry = data.draw(wall_geometries(supported_kinds(sut)), label="geometry")
     fluid = data.draw(fluid_states(geometry, min_distance=0.5), label="fluid")
     seed = data.draw(st.integers(0, 2 ** 32 - 1), label="permutation seed")
@@ -515,24 +522,21 @@ def permutation_invariance(sut, data):
 
 
 def momentum(sut, data):
-    """Fluid-fluid interactions conserve linear momentum to round-off with the scheme in
-    place (sum m a of the fluid sums / sum m |a| <= 1e-10), and the scheme's own
-    contribution (total rate + g minus the fluid sums) is zero for every particle
-    further than 2h from all walls."""
+    """The scheme exchanges momentum with the fluid only near its walls: its contribution
+    to the rates (total rate + g minus the fluid-fluid sums, which get no input from the
+    scheme and whose own conservation is the core's test) is zero, to 1e-12 of the local
+    rate, for every particle further than 2h from all walls."""
     geometry = data.draw(wall_geometries(supported_kinds(sut)), label="geometry")
     sim = simulation(sut, geometry, data.draw(fluid_states(geometry), label="fluid"))
     f = sim.fluid
     _, ax, ay = sim.evaluate_rates()
     _, fx, fy = fluid_fluid_rates(sim)
-    scale = np.sum(f.m * np.hypot(fx, fy))
-    for name, comp in (("x", fx), ("y", fy)):
-        imbalance = abs(np.sum(f.m * comp)) / scale
-        assert imbalance <= ROUND_OFF, f"fluid-fluid momentum {name}: relative imbalance {imbalance:.3g}"
     _, _, dist = nearest_wall_points(f.x, f.y, geometry.walls)
     far = dist >= sim.support
+    assume(far.any())
     wall = np.hypot(ax - fx, ay + sim.g - fy)[far]
     limit = 1e-12 * (np.hypot(fx, fy)[far] + sim.g)
-    if far.any() and (wall > limit).any():
+    if (wall > limit).any():
         k = int(np.argmax(wall / limit))
         raise AssertionError(f"the scheme accelerates a particle {dist[far][k] / DX:.3g} dx from "
                              f"the nearest wall (> 2h) by {wall[k]:.3g} m/s^2")

@@ -6,8 +6,13 @@
   selected with ``HYPOTHESIS_PROFILE=dev``.
 * The numba JIT is warmed once per session (compiles or loads every jitted
   function the solver and the three schemes use).
+* :class:`Finding` and :func:`known_finding`: a documented failure of a scheme, kept as a
+  strict xfail that fails unless the assertion fails the way it was measured.
 """
 import os
+import re
+from contextlib import contextmanager
+from dataclasses import dataclass
 
 os.environ["SPHBC_BUILTIN_ONLY"] = "1"
 
@@ -22,6 +27,50 @@ settings.register_profile("dev", max_examples=300, deadline=None,
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 SCHEMES = ("monaghan", "liu-shao", "mirror", "adami", "dbc", "mdbc", "marrone")
+
+
+class KnownFinding(AssertionError):
+    """The assertion of a documented finding failed as measured (the only failure a
+    finding's strict xfail accepts)."""
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A property a scheme violates with its documented defaults.  ``pattern`` (a regex)
+    must match the assertion's message; its first group, when ``bound`` (low, high) is
+    given, is the measured value and must lie in [low, high]."""
+
+    reason: str
+    pattern: str
+    bound: tuple = None
+
+
+@contextmanager
+def known_finding(request, finding):
+    """Run the block; with a ``finding`` (None: a plain check) it is a strict xfail that
+    accepts only its AssertionError with the finding's message and a measured value within
+    the bound: passing (fixed: delete the finding), failing otherwise (another failure, a
+    value that got worse, or better beyond the bound: re-measure) fail the test."""
+    if finding is None:
+        yield
+        return
+    request.applymarker(pytest.mark.xfail(strict=True, raises=KnownFinding,
+                                          reason=finding.reason))
+    try:
+        yield
+    except AssertionError as exc:
+        text = str(exc).splitlines()[0] if str(exc) else ""  # not pytest's "assert ..." lines
+        match = re.search(finding.pattern, text)
+        if match is None:
+            raise AssertionError(f"fails otherwise than its finding (/{finding.pattern}/): "
+                                 f"{text}") from exc
+        if finding.bound is not None:
+            value = float(match.group(1))
+            low, high = finding.bound
+            if not low <= value <= high:
+                raise AssertionError(f"finding measured {value:g}, outside its recorded band "
+                                     f"[{low:g}, {high:g}]: {text}") from exc
+        raise KnownFinding(f"{finding.reason} | now: {text}") from exc
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from plugins.adami import adami_values
+from sphbc_plugins.adami import adami_values
 from sphbc import api
 from sphbc.kernels import kernel_w
 

@@ -9,7 +9,7 @@ import xarray as xr
 
 from sphbc import api, cli
 from sphbc.cases import CASES, build_case
-from sphbc.casefile import key_lines, parse_case
+from sphbc.casefile import key_lines, load_case, parse_case
 from sphbc.errors import ConfigError
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "studies" / "cases"
@@ -118,8 +118,13 @@ def replace(text, old, new):
 
 
 def line_of(text, fragment):
-    return next(k for k, ln in enumerate(text.splitlines(), 1) if fragment in ln)
+    """The line of the first occurrence of ``fragment``, or of the n-th for (fragment, n)."""
+    fragment, n = fragment if isinstance(fragment, tuple) else (fragment, 1)
+    return [k for k, ln in enumerate(text.splitlines(), 1) if fragment in ln][n - 1]
 
+
+WATER = "[[water]]\nx0 = 0.0\ny0 = 0.0\nx1 = 0.6\ny1 = 0.3\n"
+RECT = "x0 = 1.2\ny0 = 0.0\nx1 = 1.4\ny1 = 0.1"
 
 # (name, edit of VALID, words the message must contain, the line it must name)
 ERRORS = [
@@ -156,6 +161,48 @@ ERRORS = [
      ["obstacle[0].points", "floor"], "points = "),
     ("syntax error", lambda t: replace(t, "height = 1.0", "height = "),
      ["TOML syntax error", "column"], "height = "),
+    # fragment None: an error about something missing from the file names no line
+    ("no water", lambda t: replace(t, WATER, ""), ["missing [[water]]"], None),
+    ("water not tables", lambda t: "water = 3\n" + replace(t, WATER, ""),
+     ["water = 3", "[[water]] tables"], "water = 3"),
+    ("water overlaps", lambda t: t + "\n[[water]]\nx0 = 0.5\ny0 = 0.1\nx1 = 0.8\ny1 = 0.2\n",
+     ["water[1] overlaps water[0]"], ("[[water]]", 2)),
+    ("empty water", lambda t: replace(t, "x1 = 0.6", "x1 = 0.0"),
+     ["water[0].x1 = 0.0", "> water[0].x0 = 0"], "x1 = 0.0"),
+    ("water to the lid", lambda t: replace(t, "y1 = 0.3", "y1 = 1.0"),
+     ["water[0].y1 = 1.0", "< tank.height = 1"], "y1 = 1.0"),
+    ("H at the lid", lambda t: replace(t, "t_end = 1.0", "t_end = 1.0\nH = 1.0"),
+     ["case.H = 1.0", "< tank.height = 1"], "H = 1.0"),
+    ("case name", lambda t: replace(t, 'name = "mine"', 'name = "a/b"'),
+     ["case.name = 'a/b'", "without '/'"], 'name = "a/b"'),
+    ("description", lambda t: replace(t, 'name = "mine"', 'name = "mine"\ndescription = 3'),
+     ["case.description = 3", "a string"], "description = 3"),
+    ("probe outside the tank", lambda t: replace(t, "P = [2.0, 0.1]", "P = [2.5, 0.1]"),
+     ["probes.P = [2.5, 0.1]", "inside the tank, 0 <= x <= 2"], "P = [2.5, 0.1]"),
+    ("missing scheme name", lambda t: replace(t, 'name = "monaghan"\n', ""),
+     ["missing key scheme.name"], "[scheme]"),
+    ("degenerate polygon", lambda t: replace(t, RECT, "points = [[1.2, 0.2], [1.3, 0.3], "
+                                                      "[1.4, 0.4]]\nclosed = true"),
+     ["obstacle[0].points", "an outline enclosing an area"], "points = "),
+    ("too few points", lambda t: replace(t, RECT, "points = [[1.2, 0.2], [1.3, 0.3]]\n"
+                                                  "closed = true"),
+     ["obstacle[0].points", "at least three"], "points = "),
+    ("point outside the tank", lambda t: replace(t, RECT, "points = [[1.2, 0.2], [3.0, 0.3], "
+                                                          "[1.4, 0.5]]\nclosed = true"),
+     ["obstacle[0].points = [3.0, 0.3]", "inside the tank"], "points = "),
+    ("block touching a wall", lambda t: replace(t, "x1 = 1.4", "x1 = 2.0"),
+     ["obstacle[0].x1 = 2.0", "strictly between the side walls"], "x1 = 2.0"),
+    ("floor outline at a wall", lambda t: replace(t, RECT, "points = [[0.0, 0.0], [0.1, 0.2], "
+                                                           "[0.3, 0.0]]"),
+     ["obstacle[0].points", "strictly between the side walls"], "points = "),
+    ("obstacles overlap", lambda t: t + "\n[[obstacle]]\nx0 = 1.3\ny0 = 0.0\nx1 = 1.5\n"
+                                        "y1 = 0.1\n",
+     ["obstacle[1] overlaps obstacle[0] on the floor"], ("[[obstacle]]", 2)),
+    ("rectangle and points", lambda t: replace(t, RECT, RECT + "\npoints = [[1.2, 0.2], "
+                                                               "[1.3, 0.3], [1.4, 0.5]]"),
+     ["obstacle[0]", "not both"], "[[obstacle]]"),
+    ("closed rectangle", lambda t: replace(t, RECT, RECT + "\nclosed = true"),
+     ["unknown key obstacle[0].closed"], "closed = true"),
 ]
 
 
@@ -166,7 +213,8 @@ def test_error_is_one_line_with_key_and_line(name, edit, words, fragment):
         parse_case(text, "mine.toml")
     message = str(info.value)
     assert "\n" not in message
-    assert message.startswith(f"mine.toml line {line_of(text, fragment)}"), message
+    where = "mine.toml:" if fragment is None else f"mine.toml line {line_of(text, fragment)}\\b"
+    assert re.match(where, message), message
     for word in words:
         assert word in message, message
 
@@ -182,8 +230,8 @@ def test_cli_exit_2_without_traceback(tmp_path, capsys, name, edit, words, fragm
     assert rc == 2
     lines = captured.err.splitlines()
     assert len(lines) == 1, captured.err
-    assert re.match(rf"sphbc: error: {re.escape(str(path))} line {line_of(text, fragment)}\b",
-                    lines[0]), lines[0]
+    where = ":" if fragment is None else rf" line {line_of(text, fragment)}\b"
+    assert re.match(rf"sphbc: error: {re.escape(str(path))}{where}", lines[0]), lines[0]
     assert "Traceback" not in captured.err + captured.out
     assert not out.exists()
 
@@ -196,6 +244,44 @@ def test_missing_file_and_case_settings_are_one_line_errors(tmp_path, capsys):
     assert cli.main(["run", str(path), *TINY, "--set", "H=0.5"]) == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and "'H'" in err
+
+
+def test_mirror_refuses_a_closed_block_from_a_case_file(tmp_path, capsys):
+    """A floating (closed) block has sharp convex edges: mirror refuses the case in one
+    line naming the block and its edge, exit status 2, no file; monaghan runs it."""
+    path = tmp_path / "block.toml"
+    path.write_text(replace(VALID, RECT, 'name = "raft"\nx0 = 1.2\ny0 = 0.4\nx1 = 1.4\ny1 = 0.5'))
+    out = tmp_path / "never.nc"
+    assert cli.main(["run", str(path), "--scheme", "mirror", *TINY, "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1, lines
+    assert re.match(r"sphbc: error: scheme mirror: wall 'raft' has a sharp \(convex\) edge at "
+                    r"\(1\.[24], 0\.[45]\)", lines[0]), lines[0]
+    assert not out.exists()
+    assert cli.main(["run", str(path), "--scheme", "monaghan", *TINY, "--out", str(out)]) == 0
+    assert out.exists()
+
+
+def test_unreadable_case_file_is_one_line_error(tmp_path, capsys):
+    """A case file that cannot be read (here a folder named like one) is one error line
+    naming it and why, exit status 2."""
+    folder = tmp_path / "folder.toml"
+    folder.mkdir()
+    with pytest.raises(ConfigError, match=r"^case file '.*folder\.toml': Is a directory$"):
+        load_case(folder)
+    assert cli.main(["run", str(folder), *TINY]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines() == [f"sphbc: error: case file {str(folder)!r}: Is a directory"]
+
+
+@pytest.mark.xfail(strict=True, raises=UnicodeDecodeError,
+                   reason="bug: sphbc/casefile.py load_case catches OSError only, so a case "
+                   "file that is not UTF-8 escapes as a traceback instead of one line")
+def test_case_file_not_utf8_is_one_line_error(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(VALID.replace('"mine"', '"m\xeene"').encode("latin-1"))
+    with pytest.raises(ConfigError, match="latin1.toml"):
+        load_case(path)
 
 
 def test_key_lines_skips_values_over_several_lines():

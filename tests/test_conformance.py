@@ -7,10 +7,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import sphbc
 from sphbc import testing
 from sphbc.geometry import Wall
+
+from conftest import Finding, KnownFinding, known_finding
 
 EXAMPLE_PLUGIN = Path(__file__).resolve().parent.parent / "studies" / "example-plugin"
 
@@ -40,35 +44,42 @@ OPT_IN = {
 }
 
 # Properties a scheme violates with its documented defaults (strict xfails: the check still
-# runs and the suite fails the day the scheme meets it -- then delete the entry).  Measured
+# runs and the suite fails the day the scheme meets it -- then delete the entry -- or the day
+# it fails otherwise: another message, or a first failing example's measured value outside
+# the finding's band, conftest.known_finding).  Measured
 # with `python -m pytest tests/test_conformance.py` (ci profile) at commit ce322a1's schemes;
 # the message is the first failing example's.  Examples are derandomised, but hypothesis
 # also draws constants found in the loaded local modules, so the examples depend on which
 # test files run together: a finding that only some examples (or only the dev profile)
 # show is a fixed-example test below instead.
+RMS = r"hydrostatic RMS error (\S+) % > 3 %"
 FINDINGS = {
-    ("monaghan", "still_water", "default"):
+    ("monaghan", "still_water", "default"): Finding(
         "measured RMS 8.31 % > 3 % at t* = 1 (H/dx = 8, 64 particles): no wall pressure, the "
-        "truncated kernel next to the wall disturbs the pressure",
-    ("liu-shao", "still_water", "default"):
+        "truncated kernel next to the wall disturbs the pressure", RMS, (3.0, 10.0)),
+    ("liu-shao", "still_water", "default"): Finding(
         "measured RMS 11.98 % > 3 % at t* = 1 (H/dx = 8, 64 particles): the repulsion "
         "(coef 0.01) holds the first row 1.24 dx off every wall and the small tank has not "
         "settled by t* = 1 (7.15 % at t* = 3); not the t = 0 kick: with "
         "scheme.startup_tstar = 0.5 it is 12.24 % (tests/test_liu_shao_start.py)",
-    ("kajtar", "still_water", "default"):
+        RMS, (3.0, 14.0)),
+    ("kajtar", "still_water", "default"): Finding(
         "measured RMS 22.97 % > 3 % at t* = 1 (H/dx = 8, 64 particles): no wall pressure, "
-        "the boundary force holds the fluid ~1.2 dx off the wall",
-    ("liu-shao", "reflection_symmetry", "default"):
+        "the boundary force holds the fluid ~1.2 dx off the wall", RMS, (3.0, 26.0)),
+    ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "
         "of dx, so the mirrored problem has other stations (12.5 dx box: states differ by "
         "0.40 sqrt(gH) after 20 steps; 12 dx box: 1e-15).  (With edge_repulsion = "
         "both-sides the first example diverges at step 2: the edge station's 1/y force "
         "beyond its face, 0.5 dx beside and 0.01 dx above it: 1390 g.)",
-    ("liu-shao", "linear_fields", "mls"):
+        r"^reflected step: after up to 20 steps [a-z]+ differs by (\S+) ", (1e-9, 0.6)),
+    ("liu-shao", "linear_fields", "mls"): Finding(
         "measured: 33 of 53 well-surrounded virtual particles miss the linear field (MLS "
         "falls back to Shepard at its determinant and gain guards), worst error 0.92 of the "
         "change over h; with both guards off (mls-unguarded) it passes",
+        r"^linear field not reproduced at \d+ of \d+ well-surrounded virtual particles: "
+        r"worst error (\S+) of the change over h", (1e-6, 1.2)),
 }
 
 
@@ -94,11 +105,30 @@ def with_kajtar():
                          ids=[f"{s}-{p}-{lab}" for s, p, lab, _ in cases()])
 def test_conformance(scheme, prop, label, params, request, with_kajtar):
     """One conformance property for one scheme, by its registered name."""
-    reason = FINDINGS.get((scheme, prop, label))
-    if reason:
-        request.applymarker(pytest.mark.xfail(strict=True, raises=AssertionError,
-                                              reason=reason))
-    testing.check_property(scheme, prop, params)
+    with known_finding(request, FINDINGS.get((scheme, prop, label))):
+        testing.check_property(scheme, prop, params)
+
+
+def test_known_finding_accepts_only_its_failure():
+    """The strict xfail of a finding is met only by its message with the value in its band."""
+    class Request:
+        def applymarker(self, marker):
+            self.marker = marker
+
+    finding = Finding("test", r"^value (\S+) is high", (1.0, 2.0))
+    for message, raised in [("value 1.5 is high\nassert 1.5 < 1", KnownFinding),
+                            ("value 2.5 is high", AssertionError),
+                            ("value nan is high", AssertionError),
+                            ("another failure", AssertionError)]:
+        request = Request()
+        with pytest.raises(AssertionError) as info:
+            with known_finding(request, finding):
+                raise AssertionError(message)
+        assert type(info.value) is raised, message
+        assert request.marker.kwargs["raises"] is KnownFinding
+        assert request.marker.kwargs["strict"] is True
+    with known_finding(Request(), None):
+        pass
 
 
 def test_findings_name_real_cases():
@@ -113,6 +143,27 @@ def test_every_registered_scheme_is_checked():
     for scheme in FACTORIES:
         assert {"no_crossing", "still_water", "reflection_symmetry", "permutation_invariance",
                 "momentum", "fluid_untouched"} <= set(testing.default_properties(FACTORIES[scheme]))
+
+
+# the geometries each scheme accepts (supported_kinds swallows the ConfigError of a refusal,
+# so a scheme that starts refusing one would silently shrink its own kit)
+KINDS = {name: testing.GEOMETRY_KINDS for name in FACTORIES}
+KINDS["mirror"] = ("box",)  # refuses the step's and the block's sharp (convex) edges
+
+
+@pytest.mark.parametrize("scheme", sorted(FACTORIES))
+def test_supported_kinds_per_scheme(scheme):
+    assert testing.supported_kinds(testing.scheme_under_test(FACTORIES[scheme])) == KINDS[scheme]
+
+
+def test_supported_kinds_reports_a_scheme_that_refuses_everything():
+    class Refusing:
+        @sphbc.hookimpl
+        def sphbc_boundary_setup(self, sim):
+            raise sphbc.ConfigError("refuses every wall")
+
+    with pytest.raises(AssertionError, match="refuses every test geometry"):
+        testing.supported_kinds(testing.scheme_under_test(Refusing))
 
 
 def test_repulsion_applies_to_force_schemes_only():
@@ -175,8 +226,19 @@ class OrderDependent:
         ay[:3] += 50.0
 
 
+class Exploding:
+    """Throws every particle near a wall up at 1e6 g (symmetric and order-free: both runs
+    of a symmetry check blow up on step 1, identically)."""
+
+    @sphbc.hookimpl
+    def sphbc_boundary_forces(self, sim, ax, ay):
+        ay[testing.nearest_wall_points(sim.fluid.x, sim.fluid.y, sim.walls)[2] < sim.support] += 1e7
+
+
 @pytest.mark.parametrize("scheme,prop,message", [
     (Attracting, "repulsion", "towards the wall"),
+    (Exploding, "reflection_symmetry", r"both runs diverged \(speed\) at step 1 "),
+    (Exploding, "permutation_invariance", r"both runs diverged \(speed\) at step 1 "),
     (LongRange, "repulsion", "beyond 2h"),
     (LongRange, "momentum", "> 2h"),
     (Meddling, "fluid_untouched", "rho"),
@@ -219,6 +281,32 @@ def test_every_property_is_documented():
     """The catalogue's summaries are what docs/plugins.md and the report quote."""
     for prop in testing.PROPERTIES.values():
         assert len(prop.summary) > 80, prop.name
+
+
+GENTLE = 0.5  # launch speed / sqrt(gH)
+
+
+@settings(max_examples=max(1, settings.default.max_examples * 2 // 5), deadline=None,
+          derandomize=True, database=None, phases=testing.PHASES,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(data=st.data())
+def test_mirror_holds_gentle_launches_without_its_repair(data):
+    """mirror puts back every particle it finds behind a wall after a step (its
+    reflect_crossing repair), so no_crossing alone tests the repair.  For gentle launches
+    (up to 0.5 sqrt(gH), the no_crossing property's launches otherwise) its images must hold
+    the fluid by themselves: no particle crosses and the repair is never used."""
+    made = []
+
+    def factory(**params):
+        made.append(FACTORIES["mirror"](**params))
+        return made[-1]
+
+    sut = testing.SchemeUnderTest("mirror", factory, testing.scheme_under_test("mirror").params)
+    geometry = data.draw(testing.wall_geometries(testing.supported_kinds(sut)), label="geometry")
+    launch = data.draw(testing.launches(geometry, max_speed=GENTLE), label="launch")
+    testing.launch_and_watch(sut, geometry, launch)
+    assert made[-1].reflections == 0, (f"mirror reflected {made[-1].reflections} crossing "
+                                       f"particle(s) back: {launch.describe()}")
 
 
 # ------------------------------------------------ findings reproduced without hypothesis
@@ -292,16 +380,9 @@ def test_liu_shao_edge_station_does_not_push_beyond_its_face():
         _holds({"edge_repulsion": "both-sides"}, geometry, launch)
 
 
-def test_liu_shao_crossing_beside_a_small_blocks_edge_reproduced():
-    """A finding of the dev profile (HYPOTHESIS_PROFILE=dev) with the current defaults, kept
-    as a fixed example (it fails the day liu-shao holds this launch): three particles
-    thrown at the tank's left wall at 0.91 sqrt(gH) bounce off it, fly to a small floating
-    block (2 dx by 1.9 dx) and one ends 0.016 dx inside its left face, 0.48 dx above its
-    bottom edge.  On the way the lone particle's density swings by +-10 % (p +-30 rho0 g H)
-    beside the block's face.  The previous edge ghosts (both faces' rows behind the edge,
-    twice the mass there) held it by chance of the trajectory; so does
-    negative_pressure = clip (no tension anywhere), while clip-wall crosses earlier;
-    monaghan's run diverges (speed) on it."""
+def _small_block_launch():
+    """Three particles thrown at the tank's left wall at 0.91 sqrt(gH) that bounce off it and
+    fly to a small floating block (2 dx by 1.9 dx)."""
     geometry = _block_geometry(0.8330816640088717, ((0.3830816640088718, 0.19436843122523978),
                                                     (0.5030816640088718, 0.3105996184621578)))
     fluid = _fluid([0.019481800431071835, 0.0205985917828355, 0.022822098149434436],
@@ -309,25 +390,46 @@ def test_liu_shao_crossing_beside_a_small_blocks_edge_reproduced():
                    -2.2057750439643016, -2.29466182443498e-09)
     launch = testing.Launch(fluid, (0.0, 0.1268004992549301), (1.0, 0.0), 0.019481800431071835,
                             2.2057750439643016, 1.0402973008122024e-09)
-    _holds({"edge_ghosts": "both-faces"}, geometry, launch)
-    with pytest.raises(AssertionError, match=r"particle 2 is 0.0\d+ dx behind a wall of the block"):
-        _holds({}, geometry, launch)
+    return geometry, launch
 
 
-@pytest.mark.parametrize("scheme,depth", [("adami", "0.006"), ("dbc", "0.004"),
-                                          ("mdbc", "0.003"), ("marrone", "0.003")])
-def test_pressure_walls_let_a_skimming_particle_sink_in(scheme, depth):
+SMALL_BLOCK_CROSSING = Finding(
+    "a finding of the dev profile with the current defaults: of three particles thrown at "
+    "the tank's left wall at 0.91 sqrt(gH) that bounce off it and fly to a small floating "
+    "block (2 dx by 1.9 dx), one ends 0.016 dx inside its left face, 0.48 dx above its "
+    "bottom edge; on the way the lone particle's density swings by +-10 % (p +-30 rho0 g H) "
+    "beside the block's face.  negative_pressure = clip (no tension anywhere) holds it, "
+    "clip-wall crosses earlier; monaghan's run diverges (speed) on it", r"behind a wall")
+
+
+def test_liu_shao_holds_the_launch_beside_a_small_blocks_edge(request):
+    """Strict xfail (it fails the day liu-shao's defaults hold this launch): see
+    SMALL_BLOCK_CROSSING."""
+    with known_finding(request, SMALL_BLOCK_CROSSING):
+        _holds({}, *_small_block_launch())
+
+
+def test_liu_shao_previous_edge_ghosts_hold_the_launch_beside_a_small_blocks_edge():
+    """The previous edge ghosts (both faces' rows behind the edge, twice the mass there)
+    hold the small-block launch (by chance of the trajectory)."""
+    _holds({"edge_ghosts": "both-faces"}, *_small_block_launch())
+
+
+@pytest.mark.parametrize("scheme", ["adami", "dbc", "mdbc", "marrone"])
+def test_pressure_walls_hold_a_skimming_particle(scheme, request):
     """A finding of the kit run on its own (``testing.check_property(scheme,
     'no_crossing')``, or this file alone, whose no_crossing cases for these four schemes then
-    fail; in the whole suite hypothesis draws other examples), kept as a fixed
-    example that fails the day the scheme holds it: the launch that once crossed liu-shao's
-    sharp edge (four particles in still air at 0.74 sqrt(gH), 53.5 deg off the normal, down
-    onto a submerged block from 0.33 dx) -- one skims along the block's top face and ends a
-    few thousandths of dx inside it, 0.0065 / 0.0045 / 0.0030 / 0.0039 dx for adami / dbc /
-    mdbc / marrone, at steps 97-125.  These walls hold the fluid by the pressure of their
-    particles only; a lone particle at p ~ 0 sliding over them is barely compressed.
+    fail; in the whole suite hypothesis draws other examples), kept as a strict xfail on the
+    call that should hold: the launch that once crossed liu-shao's sharp edge (four
+    particles in still air at 0.74 sqrt(gH), 53.5 deg off the normal, down onto a submerged
+    block from 0.33 dx) -- one skims along the block's top face and ends a few thousandths
+    of dx inside it, 0.0065 / 0.0045 / 0.0030 / 0.0039 dx for adami / dbc / mdbc / marrone,
+    at steps 97-125 (band: up to 0.01 dx).  These walls hold the fluid by the pressure of
+    their particles only; a lone particle at p ~ 0 sliding over them is barely compressed.
     The repulsive schemes (liu-shao, monaghan, kajtar) hold it."""
     geometry, launch = _edge_launch()
-    with pytest.raises(AssertionError, match=rf"particle \d is {depth}\d* dx behind a wall of "
-                                             "the block"):
+    finding = Finding("a lone particle skimming a pressure wall sinks a few thousandths of dx "
+                      "into it", r"particle \d is (\S+) dx behind a wall of the block",
+                      (0.0, 0.01))
+    with known_finding(request, finding):
         testing.launch_and_watch(testing.scheme_under_test(FACTORIES[scheme]), geometry, launch)

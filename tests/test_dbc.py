@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from plugins.dbc import PARAMS as DBC_PARAMS
-from plugins.dbc import DynamicBoundary
+from sphbc_plugins.dbc import PARAMS as DBC_PARAMS
+from sphbc_plugins.dbc import DynamicBoundary
 from sphbc import api
 from sphbc.interpolation import corrected_interpolate
 from sphbc.kernels import SUPPORT, WENDLAND

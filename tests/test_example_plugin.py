@@ -64,7 +64,7 @@ def test_written_against_the_public_api_only():
             imported += [(a.name, None) for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             imported += [(node.module, a.name) for a in node.names]
-    sphbc_imports = [(m, n) for m, n in imported if m.split(".")[0] in ("sphbc", "plugins")]
+    sphbc_imports = [(m, n) for m, n in imported if m.split(".")[0] in ("sphbc", "sphbc_plugins")]
     assert sphbc_imports, "the plugin should use sphbc"
     for module, name in sphbc_imports:
         assert module in PUBLIC_MODULES, module

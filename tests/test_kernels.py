@@ -47,10 +47,28 @@ def test_kernel_table():
     assert SUPPORT == 2.0
 
 
+@njit(cache=False)
+def _lattice_sum(h, kernel_id, d, ox, oy):
+    """d^2 sum of W over the lattice ((i + ox) d, (j + oy) d): the plane integral of W by a
+    grid whose spacing and offset are independent of h."""
+    n = int(SUPPORT * h / d) + 2
+    total = 0.0
+    for i in range(-n, n + 1):
+        x = (i + ox) * d
+        for j in range(-n, n + 1):
+            y = (j + oy) * d
+            total += kernel_w(math.sqrt(x * x + y * y), h, kernel_id)
+    return total * d * d
+
+
 @pytest.mark.parametrize("kid", KERNEL_IDS)
-@given(h=h_values)
-def test_integral_over_plane_is_one(kid, h):
-    """A 2-D grid quadrature of W over the plane gives 1 (to 1e-3) for any h."""
+@given(h=h_values, cells_per_h=st.floats(50.0, 150.0), ox=st.floats(0.0, 1.0),
+       oy=st.floats(0.0, 1.0))
+def test_integral_over_plane_is_one(kid, h, cells_per_h, ox, oy):
+    """A lattice sum of W over the plane gives 1 (to 1e-3) for any h, with a lattice whose
+    spacing (h / 50 to h / 150) and offset from the kernel's centre vary on their own (a
+    grid scaled with h computes the same number for every h)."""
+    assert _lattice_sum(h, kid, h / cells_per_h, ox, oy) == pytest.approx(1.0, abs=1e-3)
     assert _plane_integral(h, kid, 400) == pytest.approx(1.0, abs=1e-3)
 
 

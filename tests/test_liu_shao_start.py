@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from plugins.liu_shao import f_of_q, startup_ramp
+from sphbc_plugins.liu_shao import f_of_q, startup_ramp
 from sphbc import api, testing
 
 START = 0.5  # t*

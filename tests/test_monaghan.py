@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from plugins.monaghan import (PARAMS, lj_force, viscous_force, wall_particle_loads,
+from sphbc_plugins.monaghan import (PARAMS, lj_force, viscous_force, wall_particle_loads,
                               wall_particle_normals)
 from sphbc import metrics
 from sphbc.geometry import tank

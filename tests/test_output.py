@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphbc import __version__, api
+import sphbc
+from sphbc_plugins.mirror import MirrorGhosts
+from sphbc import __version__, api, hookimpl
 from sphbc.numerics import NUMERICS
 
 DT_OUT = 0.01
@@ -205,39 +207,162 @@ def test_wall_load_is_nan_off_the_walls(run_case, scheme):
 STATUS_RE = re.compile(r"^diverged: (nan|speed|density) at t=\S+$")
 
 
-@pytest.fixture(scope="module")
-def diverged_run(tmp_path_factory):
-    """The short dam break with c0 = 0.3 sqrt(gH): far too compressible, it diverges."""
-    out = tmp_path_factory.mktemp("output") / "diverged.nc"
-    sim, path = api.execute({"case": "dambreak", "scheme": "liu-shao", "resolution": 8,
-                             "t_end": T_END, "dt_out": DT_OUT, "out": str(out),
-                             "settings": {"c0_factor": 0.3}})
+class StepEnds:
+    """Observer: the time of every step that passed the divergence guards (step_end is not
+    called for the step that stops a run)."""
+
+    plugin_name = "test:step-ends"
+
+    def __init__(self):
+        self.times = []
+
+    @hookimpl
+    def sphbc_run_start(self, sim):
+        self.times.append(sim.t)
+
+    @hookimpl
+    def sphbc_step_end(self, sim):
+        self.times.append(sim.t)
+
+
+MirrorGhosts = sphbc.load_schemes()["mirror"].factory
+
+
+class NanMirror(MirrorGhosts):
+    """mirror, whose correction puts a NaN into one particle's density in the first step
+    that ends at or after ``nan_time`` (the guards see it at the end of that step)."""
+
+    nan_time = 0.12
+
+    @hookimpl
+    def sphbc_boundary_correct(self, sim):
+        super().sphbc_boundary_correct(sim)
+        if sim.t + sim.last_dt >= self.nan_time:
+            sim.fluid.rho[0] = np.nan
+
+
+# runs that diverge mid-way, many snapshots after t = 0 (small dam break, H/dx 8, mirror):
+# speed: the surge front passes sqrt(gH) at about t = 0.16 s; density: with c0 = 5 sqrt(gH)
+# the column starts 3.4 % compressed and the collapse passes 4.5 % at about t = 0.15 s;
+# nan: mirror with a NaN density put in at t = 0.12 s (NanMirror)
+DIVERGING = {
+    "speed": ("mirror", {"max_speed_factor": 1.0}),
+    "density": ("mirror", {"c0_factor": 5.0, "max_density_change": 0.045}),
+    "nan": ("test-nan-mirror", {}),
+}
+DIV_T_END = 0.3
+
+
+@pytest.fixture(scope="module", params=sorted(DIVERGING))
+def diverged_run(request, tmp_path_factory):
+    """A small dam break stopped mid-way by each divergence guard."""
+    reason = request.param
+    scheme, settings = DIVERGING[reason]
+    steps = StepEnds()
+    out = tmp_path_factory.mktemp("output") / f"diverged-{reason}.nc"
+    sphbc.register_scheme("test-nan-mirror", NanMirror, "mirror that puts in a NaN")
+    try:
+        sim, path = api.execute({"case": "dambreak", "scheme": scheme, "resolution": 8,
+                                 "t_end": DIV_T_END, "dt_out": DT_OUT, "out": str(out),
+                                 "settings": settings, "observers": (steps,)})
+    finally:
+        sphbc.unregister_scheme("test-nan-mirror")
     with xr.open_dataset(path) as ds:
         ds.load()
-    return sim, ds
+    return reason, sim, ds, steps.times
 
 
 def test_diverged_status(diverged_run):
-    sim, ds = diverged_run
+    reason, sim, ds, _ = diverged_run
     assert STATUS_RE.match(ds.attrs["status"]), ds.attrs["status"]
+    assert ds.attrs["status"].startswith(f"diverged: {reason} at t=")
     assert sim.status == ds.attrs["status"]
+    assert float(ds.attrs["status"].split("t=")[1]) == pytest.approx(sim.t, rel=1e-5)
 
 
 def test_diverged_file_keeps_what_was_recorded(diverged_run):
-    """Snapshots and probe samples up to the divergence time are in the file."""
-    _, ds = diverged_run
-    assert STATUS_RE.match(ds.attrs["status"]), ds.attrs["status"]
+    """Every snapshot time and probe grid time up to the last step that passed the guards
+    is in the file, and nothing after it: the exact counts, with the run stopped mid-way
+    (many snapshots after t = 0)."""
+    _, sim, ds, step_ends = diverged_run
     t_div = float(ds.attrs["status"].split("t=")[1])
-    assert 0 < t_div < T_END
-    assert ds.sizes["time"] >= 1
-    assert ds["time"].values.max() <= t_div
-    assert ds.sizes["probe_time"] >= 1
-    assert ds["probe_time"].values.max() <= t_div
-    np.testing.assert_allclose(ds["probe_time"].values,
-                               np.arange(ds.sizes["probe_time"]) * PROBE_DT, rtol=0, atol=1e-12)
-    assert ds["x"].shape == (ds.sizes["time"], ds.sizes["particle"])
-    assert ds["probe_p"].shape == (ds.sizes["probe_time"], 3)
+    t_ok = step_ends[-1]  # the last step before the one that diverged
+    assert 0.1 <= t_ok < sim.t and t_div < DIV_T_END
+    assert sim.t - t_ok == pytest.approx(sim.last_dt, rel=1e-9)
+    assert len(step_ends) == sim.step_count  # t = 0 and every step but the last
+    snaps = [k * DT_OUT for k in range(int(DIV_T_END / DT_OUT) + 1) if k * DT_OUT <= t_ok + 1e-12]
+    assert len(snaps) >= 11
+    np.testing.assert_allclose(ds["time"].values, snaps, rtol=0, atol=1e-12)
+    grid = [k * PROBE_DT for k in range(int(DIV_T_END / PROBE_DT) + 1)
+            if k * PROBE_DT <= t_ok + 1e-12]
+    assert ds.sizes["probe_time"] == len(grid)
+    np.testing.assert_allclose(ds["probe_time"].values, grid, rtol=0, atol=1e-12)
+    assert ds["x"].shape == (len(snaps), ds.sizes["particle"])
+    assert ds["probe_p"].shape == (len(grid), 3)
+    for var in ("x", "y", "u", "v", "rho", "p"):
+        assert np.isfinite(ds[var].values).all(), var
+    assert np.isfinite(ds["probe_p"].values).all()
+    # the last snapshot is the state at its time, not the first one repeated
+    assert np.abs(ds["x"].values[-1] - ds["x"].values[0]).max() > 0.5 * float(ds.attrs["dx"])
 
+
+class StepRecords:
+    """Observer: time, probe pressures and front position at t = 0 and after every step."""
+
+    plugin_name = "test:step-records"
+
+    def __init__(self, px, py):
+        self.px, self.py = np.array(px, float), np.array(py, float)
+        self.rows = []
+
+    def _take(self, sim):
+        from sphbc.record import front_position, shepard_pressure
+        self.rows.append((sim.t, shepard_pressure(sim, self.px, self.py), front_position(sim)))
+
+    @hookimpl
+    def sphbc_run_start(self, sim):
+        self._take(sim)
+
+    @hookimpl
+    def sphbc_step_end(self, sim):
+        self._take(sim)
+
+
+@pytest.mark.parametrize("probe_dt,t_end", [(0.001, 0.0125), (0.0001, 0.004)])
+def test_probe_sample_is_the_first_step_at_or_after_each_grid_time(tmp_path, probe_dt, t_end):
+    """Each grid time k probe_dt takes the values of the first step ending at or after it;
+    grid times passed in one step (probe_dt 0.1 ms, about a fifth of the step) share that
+    step's values; an end time that is no multiple of probe_dt (12.5 ms) ends the grid at
+    the last multiple before it."""
+    probes = {"W": (0.0, 0.1)}  # on the left wall, in the column
+    watched = {"P1": (3.22, 0.16), **probes}
+    rec = StepRecords(*zip(*watched.values()))
+    sim, path = api.execute({"case": "dambreak", "scheme": "liu-shao", "resolution": 8,
+                             "t_end": t_end, "dt_out": 0.002, "out": str(tmp_path / "p.nc"),
+                             "settings": {"probe_dt": probe_dt}, "probes": probes,
+                             "observers": (rec,)})
+    with xr.open_dataset(path) as ds:
+        ds.load()
+    n_grid = int(math.floor(t_end / probe_dt + 1e-9)) + 1
+    np.testing.assert_allclose(ds["probe_time"].values, np.arange(n_grid) * probe_dt,
+                               rtol=0, atol=1e-12)
+    times = np.array([r[0] for r in rec.rows])
+    assert np.all(np.diff(times) > 0) and times[-1] == pytest.approx(t_end, abs=1e-12)
+    used = []
+    for k, tk in enumerate(ds["probe_time"].values):
+        j = int(np.argmax(times >= tk - 1e-12))
+        assert times[j] >= tk - 1e-12 and (j == 0 or times[j - 1] < tk - 1e-12)
+        sel = [list(ds["probe"].values).index(name) for name in watched]
+        np.testing.assert_array_equal(ds["probe_p"].values[k, sel], rec.rows[j][1],
+                                      err_msg=f"grid time {tk}")
+        assert ds["front_x"].values[k] == rec.rows[j][2]
+        used.append(j)
+    shared = len(used) - len(set(used))
+    if probe_dt < sim.last_dt:
+        assert shared > len(used) // 2, "several grid times per step should share a step"
+    else:
+        assert shared == 0
+    assert len(set(used)) > 3
 
 def test_probe_offset_moves_the_sample_point_inside():
     """probe_offset samples along the nearest wall's inward normal: 3 dx above the floor

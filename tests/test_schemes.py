@@ -11,14 +11,14 @@ import pytest
 import xarray as xr
 
 import sphbc
-from plugins.liu_shao import LiuShao
-from plugins.mirror import MirrorGhosts
-from plugins.monaghan import MonaghanRepulsive
+from sphbc_plugins.liu_shao import LiuShao
+from sphbc_plugins.mirror import MirrorGhosts
+from sphbc_plugins.monaghan import MonaghanRepulsive
 from sphbc import api, cli, metrics
 from sphbc.eos import density_array
 from sphbc.errors import PluginError
 
-from conftest import SCHEMES
+from conftest import SCHEMES, Finding, known_finding
 
 
 # ------------------------------------------------------------------ discovery
@@ -351,35 +351,41 @@ def dam_break(request, tmp_path_factory):
 
 # Physics findings: properties the issue asks for that a scheme does not meet with its
 # documented defaults.  Each is a strict xfail, so the assertion still runs and the suite
-# fails the day the scheme starts meeting it (then delete the entry).  Measured values
+# fails the day the scheme starts meeting it (then delete the entry), and the day it fails
+# otherwise (another message, or the measured value outside the band: conftest.Finding).  Measured values
 # from `python -m pytest tests/test_schemes.py` on 2026-12-13; see README "Findings".
+ONSET = r"^onset t\* = (\S+)$"
 FINDINGS = {
-    ("settles", "monaghan"): "measured 0.180 sqrt(gH) at H/dx = 10: the wall is not in the "
-                             "sums, near-wall pressure noise keeps the lattice moving and the "
-                             "elastic r^-12 wall does not damp it (0.015 with "
-                             "scheme.wall_alpha = 0.4, tests/test_monaghan.py)",
-    ("onset", "monaghan"): "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the "
-                           "front reaches the wall (README findings)",
-    ("onset", "adami"): "measured t* = 2.940 at H/dx = 20 (2.806 at 40, 3.021 at 80): the "
-                        "no-slip wall's viscous term brakes the thin surge tip along the floor; "
-                        "free slip (no wall viscosity, TrixiParticles' setting) reaches P1 at "
-                        "2.523 at H/dx 40 (studies/RESULTS.md)",
-    ("stays", "mdbc"): "measured: 1 particle behind a wall at t = 0.9 s (H/dx = 20; 1 at "
-                       "H/dx 40, in a thin film creeping 0.15 dx through the right wall at "
-                       "0.14 m/s and back out; studies/RESULTS.md): the wall's density "
-                       "extrapolated from a sparse film barely rises, and nothing else "
-                       "stops a particle at p <= 0",
-    ("onset", "liu-shao"): "measured t* = 2.758 at H/dx = 20 (2.705 at 40): the front reaches "
-                           "the wall on time but the impact pressure stays below P1's height "
-                           "at first, as in Lobovsky et al.'s (2014) experiment at the same "
-                           "scaled height (onset 2.754; studies/RESULTS.md)",
+    ("settles", "monaghan"): Finding(
+        "measured 0.180 sqrt(gH) at H/dx = 10: the wall is not in the sums, near-wall pressure "
+        "noise keeps the lattice moving and the elastic r^-12 wall does not damp it (0.015 "
+        "with scheme.wall_alpha = 0.4, tests/test_monaghan.py)",
+        r"^max speed (\S+) sqrt\(gH\)", (0.05, 0.25)),
+    ("onset", "monaghan"): Finding(
+        "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the front reaches the "
+        "wall (README findings)", ONSET, (2.74, 2.85)),
+    ("onset", "adami"): Finding(
+        "measured t* = 2.940 at H/dx = 20 (2.806 at 40, 3.021 at 80): the no-slip wall's "
+        "viscous term brakes the thin surge tip along the floor; free slip (no wall "
+        "viscosity, TrixiParticles' setting) reaches P1 at 2.523 at H/dx 40 "
+        "(studies/RESULTS.md)", ONSET, (2.74, 3.05)),
+    ("stays", "mdbc"): Finding(
+        "measured: 1 particle behind a wall at t = 0.9 s (H/dx = 20; 1 at H/dx 40, in a thin "
+        "film creeping 0.15 dx through the right wall at 0.14 m/s and back out; "
+        "studies/RESULTS.md): the wall's density extrapolated from a sparse film barely "
+        "rises, and nothing else stops a particle at p <= 0",
+        r"^(\d+) particles outside the tank", (1, 3)),
+    ("onset", "liu-shao"): Finding(
+        "measured t* = 2.758 at H/dx = 20 (2.705 at 40): the front reaches the wall on time "
+        "but the impact pressure stays below P1's height at first, as in Lobovsky et al.'s "
+        "(2014) experiment at the same scaled height (onset 2.754; studies/RESULTS.md)",
+        ONSET, (2.74, 2.85)),
 }
 
 
 def expect_finding(request, what, ds):
-    reason = FINDINGS.get((what, ds.attrs["scheme"]))
-    if reason:
-        request.applymarker(pytest.mark.xfail(strict=True, reason=reason))
+    """The finding's check: a strict xfail accepting only its message and band."""
+    return known_finding(request, FINDINGS.get((what, ds.attrs["scheme"])))
 
 
 def tstar(ds, t):
@@ -395,11 +401,11 @@ def test_still_water_completes(still_water):
 def test_still_water_settles(still_water, request):
     """After settling, max fluid speed over t* in [8, 10] stays below 0.05 sqrt(gH)."""
     _, ds = still_water
-    expect_finding(request, "settles", ds)
     t_ref = math.sqrt(float(ds.attrs["H"]) / float(ds.attrs["g"]))
     assert (tstar(ds, ds["time"].values) >= 8).sum() >= 5
     speed = metrics.max_speed(ds, 8 * t_ref, 10 * t_ref)
-    assert speed < 0.05, f"max speed {speed:.3f} sqrt(gH) over t* in [8, 10]"
+    with expect_finding(request, "settles", ds):
+        assert speed < 0.05, f"max speed {speed:.3f} sqrt(gH) over t* in [8, 10]"
 
 
 def test_still_water_stays_in_tank(still_water):
@@ -441,10 +447,10 @@ def test_dam_break_completes(dam_break):
 def test_dam_break_impact_onset(dam_break, request):
     """P1 impact onset (first p* > 0.1) at t* = 2.49 +- 0.25 (Buchner 2002)."""
     _, ds = dam_break
-    expect_finding(request, "onset", ds)
     t, p = metrics.probe_series(ds, "P1")
     onset = metrics.impact_onset(t, p)
-    assert abs(onset - 2.49) <= 0.25, f"onset t* = {onset:.3f}"
+    with expect_finding(request, "onset", ds):
+        assert abs(onset - 2.49) <= 0.25, f"onset t* = {onset:.3f}"
 
 
 LOBOVSKY_S4 = metrics.reference_path("lobovsky2014_H300_sensor4.csv")
@@ -465,10 +471,10 @@ def test_dam_break_impact_onset_lobovsky(dam_break):
 
 def test_dam_break_stays_in_tank(dam_break, request):
     _, ds = dam_break
-    expect_finding(request, "stays", ds)
     outside = metrics.outside_count(ds)
-    assert outside.max() == 0, (f"{outside.max()} particles outside the tank "
-                                f"(first at t = {ds['time'].values[np.argmax(outside > 0)]:.3f} s)")
+    with expect_finding(request, "stays", ds):
+        assert outside.max() == 0, (f"{outside.max()} particles outside the tank (first at "
+                                    f"t = {ds['time'].values[np.argmax(outside > 0)]:.3f} s)")
 
 
 # ------------------------------------------- negative pressure at a wall

@@ -149,3 +149,42 @@ def test_one_and_two_threads_give_identical_runs(integrator):
     assert steps1 == steps2
     for a, b in zip(one, two):
         assert np.array_equal(a, b), "the sums depend on the thread count"
+
+
+def _as_sets(nb):
+    return [sorted(nb.of(i).tolist()) for i in range(nb.start.size - 1)]
+
+
+@given(n_src=st.integers(0, 60), n_q=st.integers(0, 30), exclude_self=st.booleans(),
+       skin=st.floats(0.01, 0.5), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 31))
+def test_kept_query_finds_what_a_fresh_search_finds(n_src, n_q, exclude_self, skin, share,
+                                                    seed):
+    """Sources and queries moved by displacements that add up to at most the skin: the kept
+    candidates answer (no new search) with exactly the neighbours of a fresh CellGrid
+    search; moved further, the query searches again and still agrees."""
+    from sphbc.verlet import KeptQuery
+    rng = np.random.default_rng(seed)
+    radius = 1.0
+    sx, sy = rng.uniform(0, 4, n_src), rng.uniform(0, 4, n_src)
+    if exclude_self:
+        qx, qy = sx.copy(), sy.copy()
+    else:
+        qx, qy = rng.uniform(-1, 5, n_q), rng.uniform(-1, 5, n_q)
+    kq = KeptQuery(radius, skin)
+    assert _as_sets(kq.query(sx, sy, qx, qy, exclude_self)) == _as_sets(
+        CellGrid(sx, sy, radius).query(qx, qy, exclude_self))
+    ds = share * skin * (1 - 1e-9)
+    dsx, dsy = unit_steps(rng, sx.size, 0.5 * ds)
+    dqx, dqy = unit_steps(rng, qx.size, 0.5 * ds)
+    sx2, sy2 = sx + dsx, sy + dsy
+    qx2, qy2 = (sx2, sy2) if exclude_self else (qx + dqx, qy + dqy)
+    got = kq.query(sx2, sy2, qx2, qy2, exclude_self)
+    assert kq.searches == 1, "a valid candidate list was searched again"
+    assert _as_sets(got) == _as_sets(CellGrid(sx2, sy2, radius).query(qx2, qy2, exclude_self))
+    if n_src:
+        sx3 = sx2.copy()
+        sx3[0] += 1.01 * skin
+        got = kq.query(sx3, sy2, qx2, qy2, exclude_self)
+        assert kq.searches == 2
+        assert _as_sets(got) == _as_sets(CellGrid(sx3, sy2, radius).query(qx2, qy2,
+                                                                            exclude_self))
