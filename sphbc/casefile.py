@@ -243,7 +243,10 @@ def load_case(path):
     """Read the TOML case file ``path`` into a :class:`Case`."""
     path = str(path)
     try:
-        text = Path(path).read_text()
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"case file {path!r}: not UTF-8 text (byte {exc.start}); TOML "
+                          "files are UTF-8") from None
     except FileNotFoundError:
         raise ConfigError(f"case file {path!r} does not exist") from None
     except OSError as exc:

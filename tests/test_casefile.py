@@ -274,13 +274,10 @@ def test_unreadable_case_file_is_one_line_error(tmp_path, capsys):
     assert err.splitlines() == [f"sphbc: error: case file {str(folder)!r}: Is a directory"]
 
 
-@pytest.mark.xfail(strict=True, raises=UnicodeDecodeError,
-                   reason="bug: sphbc/casefile.py load_case catches OSError only, so a case "
-                   "file that is not UTF-8 escapes as a traceback instead of one line")
 def test_case_file_not_utf8_is_one_line_error(tmp_path):
     path = tmp_path / "latin1.toml"
     path.write_bytes(VALID.replace('"mine"', '"m\xeene"').encode("latin-1"))
-    with pytest.raises(ConfigError, match="latin1.toml"):
+    with pytest.raises(ConfigError, match=r"latin1.toml.*not UTF-8 text \(byte \d+\)"):
         load_case(path)
 
 
