@@ -32,7 +32,7 @@ not act back on them.
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_dw, kernel_dw_over_r
+from .kernels import WENDLAND, kernel_dw, kernel_dw_over_r
 from .neighbours import row_runs
 
 
@@ -219,6 +219,9 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
     r2max = 4.0 * h * h
     eps = 0.01 * h * h
     dcoef = 2.0 * delta * h * c0
+    avisc = alpha * c0 * h
+    inv_h = 1.0 / h
+    cw = -5.0 * 7.0 / (4.0 * np.pi) / (h * h * h * h)
     for k in prange(fs.shape[0]):
         xi, yi, ui, vi, rhoi, pi_rho2 = fs[k, 0], fs[k, 1], fs[k, 2], fs[k, 3], fs[k, 6], fs[k, 7]
         mi, voli = fs[k, 8], fs[k, 9]
@@ -230,18 +233,21 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
             rx = xi - fs[s, 0]
             ry = yi - fs[s, 1]
             r2 = rx * rx + ry * ry
-            if r2 <= 0.0 or r2 >= r2max:
-                share[e, 0] = 0.0
-                share[e, 1] = 0.0
-                share[e, 2] = 0.0
-                continue
-            f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id)
+            # no branch on the cutoff for Wendland (a quarter of the entries lie in the
+            # skin, an unpredictable jump): (1 - q/2) clipped at 0 gives F = 0 beyond 2h
+            if kernel_id == WENDLAND:
+                t = max(1.0 - 0.5 * np.sqrt(r2) * inv_h, 0.0)
+                f = cw * t * t * t
+            else:
+                f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id) if r2 < r2max else 0.0
+            f = f if r2 > 0.0 else 0.0
             uij = ui - fs[s, 2]
             vij = vi - fs[s, 3]
             vr = uij * rx + vij * ry
+            # Pi_ij without a branch (vr < 0 is a coin toss, a mispredicted jump costs more
+            # than the division): min(vr, 0) makes the term an exact 0 otherwise
             coef = pi_rho2 + fs[s, 7]
-            if alpha > 0.0 and vr < 0.0:
-                coef -= alpha * c0 * h * vr / ((r2 + eps) * (0.5 * (rhoi + fs[s, 6])))
+            coef -= avisc * min(vr, 0.0) / ((r2 + eps) * (0.5 * (rhoi + fs[s, 6])))
             coef *= f
             gx = coef * rx
             gy = coef * ry
