@@ -1,6 +1,4 @@
-"""Command line: ``sphbc schemes``, ``sphbc run CASE ...``, ``sphbc compare CASE ...``,
-``sphbc plot FILE.nc`` and ``sphbc export FILE.nc --vtk DIR``.  CASE is a built-in case
-name or a TOML case file (docs/cases.md).
+"""Command line: sphbc schemes | run | compare | bench | plot | export (``sphbc --help``).
 
 Errors a user can cause (bad values, unknown names, broken plugins) print one line
 ``sphbc: error: ...`` and exit with status 2; no traceback.
@@ -10,33 +8,18 @@ import math
 import os
 import sys
 
+from . import __version__
 from .api import DEFAULT_SCHEME
 from .cases import CASES, case_label
 from .errors import SphbcError
 from .params import parse_value
+from .progress import Progress
 
+DESCRIPTION = """Compare solid-wall boundary treatments in 2-D weakly compressible SPH.
 
-class Progress:
-    """tqdm bar in simulated time; silent when stderr is not a terminal."""
-
-    def __init__(self):
-        self.bar = None
-
-    def start(self, sim, t_end):
-        from tqdm import tqdm
-        self.bar = tqdm(total=round(t_end, 6), unit="s", desc=f"{sim.case.name}/{sim.scheme_name}",
-                        disable=not sys.stderr.isatty(), bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s "
-                        "simulated [{elapsed}<{remaining}]")
-        self.last = 0.0
-
-    def __call__(self, t):
-        if self.bar is not None and (t - self.last > 1e-3 or t >= self.bar.total):
-            self.bar.update(round(t - self.last, 6))
-            self.last = t
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
+CASE is a built-in case (%s)
+or a TOML case file (docs/cases.md).
+Example: sphbc compare dambreak --schemes monaghan,liu-shao,mirror"""
 
 
 def _key_value(text, what):
@@ -79,15 +62,20 @@ def cmd_run(args):
     config = {"case": args.case, "scheme": args.scheme, "resolution": args.resolution,
               "t_end": args.t_end, "dt_out": args.dt_out, "out": args.out,
               "settings": settings, "probes": probes, "threads": args.threads,
-              "progress": progress}
+              "progress": progress, "resume": args.resume}
     try:
         sim, path = execute(config)
     finally:
         progress.close()
+    if sim is None:
+        print(f"{path}: finished already; nothing to resume")
+        return 0
     rate = sim.fluid.n * sim.step_count / max(sim.wall_time, 1e-9)
     print(f"{sim.case.name}/{sim.scheme_name}: {sim.status}; {sim.fluid.n} particles, "
           f"{sim.step_count} steps, wall time {sim.wall_time:.1f} s, "
           f"{rate:.3g} particle-steps/s -> {path}")
+    if sim.status == "interrupted":  # 130 after SIGINT, 143 after SIGTERM (shell convention)
+        return 128 + (getattr(sim, "stop_signal", None) or 2)
     return 0 if sim.status in ("completed",) else 1
 
 
@@ -127,8 +115,12 @@ RESOLUTION_HELP = "H/dx (default: the case file's, else 40)"
 
 
 def build_parser():
-    parser = argparse.ArgumentParser(prog="sphbc", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = argparse.ArgumentParser(prog="sphbc", description=DESCRIPTION % ", ".join(CASES),
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     epilog="Options of a command: sphbc COMMAND --help. "
+                                     "Reference: docs/options.md.")
+    parser.add_argument("--version", action="version", version=f"sphbc {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     schemes = sub.add_parser("schemes", help="list the registered boundary schemes")
     schemes.add_argument("--params", action="store_true",
                          help="also list each scheme's parameters, defaults and ranges")
@@ -145,6 +137,9 @@ def build_parser():
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="case/numerics parameter, or scheme.KEY=VALUE (repeatable)")
     run.add_argument("--threads", type=int, default=None, help="numba threads")
+    run.add_argument("--resume", action="store_true",
+                     help="continue --out from its checkpoint (to --t-end); a finished run "
+                     "is left as it is, a missing file is started")
     cmp_ = sub.add_parser("compare", help="run several schemes on one case, combine, tabulate")
     cmp_.add_argument("case", help=CASE_HELP)
     cmp_.add_argument("--schemes", default=None, help="comma-separated (default: all registered)")
@@ -160,6 +155,9 @@ def build_parser():
     plot.add_argument("file")
     plot.add_argument("--out", default=None, help="folder (default: beside the file)")
     plot.add_argument("--times", default=None, help="snapshot times [s], comma-separated")
+    bench = sub.add_parser("bench", help="time the step on a flow in motion (speed figures)")
+    from .bench import add_arguments as bench_arguments
+    bench_arguments(bench)
     export = sub.add_parser("export", help="snapshots of a run or study file as a VTK time "
                             "series for ParaView (.vtu per snapshot, .pvd collection)")
     export.add_argument("file")
@@ -175,6 +173,9 @@ def main(argv=None):
             return cmd_schemes(args)
         if args.command == "compare":
             return cmd_compare(args)
+        if args.command == "bench":
+            from .bench import main as bench_main
+            return bench_main(args)
         if args.command in ("plot", "export"):
             if not os.path.exists(args.file):
                 raise SphbcError(f"file {args.file!r} does not exist")
@@ -187,6 +188,9 @@ def main(argv=None):
         print(f"sphbc: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
               file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # a second Ctrl-C, or one outside a run
+        print("sphbc: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
