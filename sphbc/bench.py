@@ -3,8 +3,8 @@
 The timed steps start from a state in motion (the dam break at t = 0.3 s by default: at
 rest the neighbours never change and the figure flatters).  That state is reached once,
 untimed, and kept as a small .npz in the cache folder (``SPHBC_CACHE_DIR``, default
-``~/.cache/sphbc``), keyed by case, scheme, resolution and settings, so that runs of
-different commits time the same particles.  The scheme's own state is rebuilt by its
+``~/.cache/sphbc``), keyed by case, scheme, resolution and settings (not the integrator
+or the skin), so that runs of different commits and integrators time the same particles.  The scheme's own state is rebuilt by its
 ``sphbc_boundary_setup`` from the loaded fluid.
 
 Shares of the step: the fluid sums (``sphbc.physics`` rate kernel), the scheme's hooks
@@ -36,8 +36,14 @@ def cache_dir():
                                                              "sphbc")
 
 
+# settings that change how the step is computed, not the flow: runs that differ only in
+# these start from the same cached state (the same particles, timed both ways)
+NOT_IN_KEY = ("integrator", "skin")
+
+
 def _state_path(case, scheme, resolution, settings, t_start):
-    key = json.dumps([case, scheme, resolution, sorted(settings.items()), t_start], default=str)
+    kept = sorted((k, v) for k, v in settings.items() if k not in NOT_IN_KEY)
+    key = json.dumps([case, scheme, resolution, kept, t_start], default=str)
     digest = hashlib.sha256(key.encode()).hexdigest()[:16]
     return os.path.join(cache_dir(), "bench", f"{os.path.basename(str(case))}-{scheme}-"
                         f"{resolution}-{digest}.npz")
