@@ -18,8 +18,23 @@ def density(p, rho0, c0):
     return rho0 * (1.0 + p / b) ** (1.0 / GAMMA)
 
 
+@njit(cache=True)
+def _pressure_loop(rho, rho0, c0, out):
+    """:func:`pressure` of each element, (rho/rho0)^7 by three products instead of a pow
+    (a pow is most of the EOS's cost; the products differ from it by a few ulp)."""
+    b = rho0 * c0 * c0 / GAMMA
+    for k in range(rho.shape[0]):
+        r = rho[k] / rho0
+        r2 = r * r
+        out[k] = b * (r2 * r2 * r2 * r - 1.0)
+    return out
+
+
 def pressure_array(rho, rho0, c0):
-    return pressure(np.asarray(rho, np.float64), rho0, c0)
+    rho = np.ascontiguousarray(rho, np.float64)
+    if rho.ndim != 1:
+        return pressure(rho, rho0, c0)
+    return _pressure_loop(rho, rho0, c0, np.empty(rho.shape[0]))
 
 
 def density_array(p, rho0, c0):

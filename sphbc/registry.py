@@ -147,6 +147,8 @@ def _array_problem(a, length):
         return f"has shape {a.shape}, expected ({length},)"
     if not a.flags.c_contiguous:
         return "is not contiguous (use np.ascontiguousarray)"
+    if np.isfinite(a.sum()):  # fast path: a finite sum has no inf or NaN term
+        return None
     bad = np.flatnonzero(~np.isfinite(a))
     if bad.size:
         return f"has {bad.size} non-finite value(s), the first {a[bad[0]]} at index {bad[0]}"
