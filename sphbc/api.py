@@ -4,7 +4,6 @@
 any executor; nothing unpicklable crosses the call.
 """
 import json
-import os
 import time
 
 import numba
@@ -14,7 +13,7 @@ from .cases import CASES, build_case, is_case_file
 from .errors import ConfigError, PluginError
 from .numerics import NUMERICS, PROBE_METHOD
 from .params import resolve
-from .record import Recorder, json_attr, write_netcdf
+from .record import Recorder, json_attr
 from .registry import load_schemes
 from .solver import Simulation
 
@@ -136,13 +135,15 @@ def run_case(config):
     """Run one configuration dict and write its netCDF file; return the path.
 
     Keys: case, scheme, resolution, t_end (None: case default), dt_out, out,
-    settings (dict), probes ({name: (x, y)}), threads, progress (callable(t) or None).
+    settings (dict), probes ({name: (x, y)}), threads, progress (callable(t) or None),
+    resume (continue ``out`` from its checkpoint: :func:`sphbc.stream.run_streamed`).
     """
     return execute(config)[1]
 
 
 def execute(config):
-    """As :func:`run_case`, returning (Simulation, path)."""
+    """As :func:`run_case`, returning (Simulation, path); (None, path) when ``resume``
+    finds the run finished already."""
     threads = config.get("threads")
     if threads:
         if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
@@ -151,19 +152,15 @@ def execute(config):
     sim, recorder = prepare(config.get("case", "dambreak"), config.get("scheme"),
                             config.get("resolution"), config.get("settings"),
                             config.get("probes"), config.get("observers", ()))
-    t_end = config.get("t_end") or sim.case.t_end
+    t_end = sim.case.t_end if config.get("t_end") is None else config.get("t_end")
     dt_out = config.get("dt_out", 0.01)
     if not t_end > 0:
         raise ConfigError(f"t_end = {t_end}: must be > 0")
     if not 0 < dt_out <= t_end:
         raise ConfigError(f"dt_out = {dt_out}: must be > 0 and <= t_end = {t_end:g}")
     out = config.get("out") or f"{sim.case.name}-{sim.scheme_name}.nc"
-    progress = config.get("progress")
-    if progress is not None and hasattr(progress, "start"):
-        progress.start(sim, t_end)
-    sim.run(t_end, dt_out, progress=progress)
-    ds = recorder.dataset(sim, output_attrs(sim))
-    if os.path.dirname(out):
-        os.makedirs(os.path.dirname(out), exist_ok=True)
-    write_netcdf(ds, out)
-    return sim, out
+    # streamed to disk as it runs; SIGINT/SIGTERM stop it as "interrupted" (sphbc.stream)
+    from .stream import run_streamed
+    ran = run_streamed(sim, recorder, out, t_end, dt_out, progress=config.get("progress"),
+                       resume=bool(config.get("resume")))
+    return (sim if ran else None), out

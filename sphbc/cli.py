@@ -86,9 +86,19 @@ def cmd_compare(args):
     probes = dict(_probe(p) for p in args.probe)
     schemes = args.schemes.split(",") if args.schemes else sorted(load_schemes())
     out = args.out or f"compare-{case_label(args.case)}"
-    path, rows = compare(args.case, schemes, out, workers=args.workers,
+    # default: one process per scheme up to the number of cores, one thread each (the
+    # output does not depend on the thread count, and processes scale better than threads);
+    # in this process only if a scheme was registered from Python (workers cannot see it)
+    catalogue = load_schemes()
+    runtime = any(getattr(catalogue.get(s), "provider", "") == "<runtime>" for s in schemes)
+    auto = 1 if runtime else min(len(schemes), os.cpu_count() or 1)
+    workers = auto if args.workers is None else args.workers
+    if workers < 1:
+        raise SphbcError(f"--workers = {workers}: must be >= 1")
+    threads = args.threads or (1 if workers > 1 else None)
+    path, rows = compare(args.case, schemes, out, workers=workers,
                          resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
-                         settings=settings, probes=probes, threads=args.threads)
+                         settings=settings, probes=probes, threads=threads)
     for r in rows:
         print(f"{r['scheme']}: {r['status']}; {r['steps']} steps, wall {r['wall_time_s']:.1f} s")
     print(f"wrote {path}, {out}/metrics.csv, {out}/metrics.md")
@@ -150,7 +160,9 @@ def build_parser():
     cmp_.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y")
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     cmp_.add_argument("--threads", type=int, default=None, help="numba threads per run")
-    cmp_.add_argument("--workers", type=int, default=1, help="runs in parallel processes")
+    cmp_.add_argument("--workers", type=int, default=None,
+                      help="runs in parallel processes (default: one per scheme up to the "
+                      "number of cores, one thread each)")
     plot = sub.add_parser("plot", help="figures of a run or study netCDF file")
     plot.add_argument("file")
     plot.add_argument("--out", default=None, help="folder (default: beside the file)")

@@ -16,9 +16,9 @@ from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
-import xarray as xr
 
 from .errors import SphbcError
+from .stream import open_run, say_cut_off
 
 POINT_FIELDS = ("p", "rho")
 
@@ -27,9 +27,10 @@ def export_vtk(nc_path, out_dir):
     """Write the VTK series of a run or study file; return the .pvd paths written."""
     nc_path = Path(nc_path)
     try:
-        ds = xr.open_dataset(nc_path)
+        ds = open_run(nc_path)  # a cut-off run: what was flushed, said on stderr
     except (OSError, ValueError) as exc:
         raise SphbcError(f"file {str(nc_path)!r} is not a readable netCDF file: {exc}") from None
+    say_cut_off(ds, nc_path)
     with ds:
         missing = [v for v in ("x", "y", "u", "v", "p", "rho") if v not in ds]
         if missing:

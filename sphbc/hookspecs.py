@@ -212,6 +212,9 @@ def sphbc_run_end(sim, status):
 def sphbc_output_attrs(sim):
     """Observer: return a dict of extra global attributes for the netCDF file.
 
+    Called when the run's file is created, before the first step (the attributes of a
+    file still ``running``, :mod:`sphbc.stream`), and again when it is finalised.
+
     Values must be str, int or float (serialise anything else to JSON).
     Every implementation is merged; the core's own attributes win on clashes.
     """

@@ -17,7 +17,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 from matplotlib.figure import Figure
 
 from . import metrics as M
@@ -199,7 +198,9 @@ def front_figure(ds, path=None):
 
 def plot_file(nc_path, out_dir=None, times=None):
     """Write the figures of a run or study file; return the PNG paths."""
-    ds = xr.open_dataset(nc_path)
+    from .stream import open_run, say_cut_off
+    ds = open_run(nc_path)  # a cut-off run: what was flushed, said on stderr
+    say_cut_off(ds, nc_path)
     out = Path(out_dir or Path(nc_path).parent)
     out.mkdir(parents=True, exist_ok=True)
     stem = Path(nc_path).stem

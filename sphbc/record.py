@@ -4,7 +4,6 @@ import json
 import math
 
 import numpy as np
-import xarray as xr
 
 from .geometry import nearest_normals
 from .interpolation import SHEPARD, interpolate
@@ -49,7 +48,9 @@ def front_position(sim):
 
 
 class Recorder:
-    """Samples probes on the grid k*probe_dt and stores snapshots at k*dt_out."""
+    """Samples probes on the grid k*probe_dt and stores snapshots at k*dt_out: in memory,
+    or, with a ``sink`` (:class:`sphbc.stream.StreamWriter`, set by :func:`sphbc.api.execute`),
+    on disk at each snapshot time, keeping only the probe samples since the last one."""
 
     plugin_name = "core:recorder"
 
@@ -60,6 +61,7 @@ class Recorder:
         self.snap_t, self.snaps = [], []
         self.probe_t, self.probe_p, self.probe_p_scheme, self.front_x = [], [], [], []
         self.has_scheme_pressure = None
+        self.sink = None
 
     @hookimpl
     def sphbc_run_start(self, sim):
@@ -72,17 +74,27 @@ class Recorder:
             self.sx, self.sy = self.px, self.py
         self.n_probe = int(math.floor(sim.t_end / self.probe_dt + 1e-9)) + 1
         self.next_k = 0
+        if self.sink is not None and self.sink.restored(sim, self):
+            return  # a resumed run: its t is a snapshot written before
         self._record(sim)
 
     @hookimpl
     def sphbc_step_end(self, sim):
         self._record(sim)
+        if self.sink is not None:
+            self.sink.step_end(sim)
 
     def _record(self, sim):
+        self._sample_probes(sim)
         if sim.is_snapshot_time:
+            if self.sink is not None:
+                self.sink.flush(sim, self)
+                return
             f = sim.fluid
             self.snap_t.append(sim.t)
             self.snaps.append({k: getattr(f, k).copy() for k in SNAPSHOT_FIELDS})
+
+    def _sample_probes(self, sim):
         grid_time = self.next_k * self.probe_dt
         if self.next_k < self.n_probe and sim.t >= grid_time - 1e-12:
             p = shepard_pressure(sim, self.sx, self.sy) if len(self.px) else np.zeros(0)
@@ -100,42 +112,69 @@ class Recorder:
                 self.next_k += 1
 
     def dataset(self, sim, attrs):
-        """The run as an xarray Dataset following the output contract."""
+        """The run (kept in memory) as an xarray Dataset following the output contract."""
         ids = sim.fluid.id
-        ds = xr.Dataset(coords={
-            "time": ("time", np.array(self.snap_t, float),
-                     {"units": "s", "long_name": "simulated time of snapshot",
-                      "standard_name": "time"}),
-            "particle": ("particle", ids, {"long_name": "fluid particle id"}),
-            "probe_time": ("probe_time", np.array(self.probe_t, float),
-                           {"units": "s", "long_name": "simulated time of probe sample"}),
-            "probe": ("probe", np.array(self.probe_names, dtype=object),
-                      {"long_name": "probe name"}),
-            "probe_x": ("probe", self.px, {"units": "m", "long_name": "probe x position"}),
-            "probe_y": ("probe", self.py, {"units": "m", "long_name": "probe y position"}),
-        })
-        for name, (units, long_name, std) in SNAPSHOT_FIELDS.items():
-            data = (np.stack([s[name] for s in self.snaps]) if self.snaps
-                    else np.zeros((0, len(ids))))
-            a = {"units": units, "long_name": f"fluid particle {long_name}"}
-            if std:
-                a["standard_name"] = std
-            ds[name] = (("time", "particle"), data, a)
+        fields = {name: (np.stack([s[name] for s in self.snaps]) if self.snaps
+                         else np.zeros((0, len(ids)))) for name in SNAPSHOT_FIELDS}
         shape = (len(self.probe_t), len(self.probe_names))
-        ds["probe_p"] = (("probe_time", "probe"),
-                         np.array(self.probe_p, float).reshape(shape),
-                         {"units": "Pa", "long_name": "wall pressure at probe (core method)",
-                          "method": PROBE_METHOD})
-        if self.has_scheme_pressure:
-            ds["probe_p_scheme"] = (("probe_time", "probe"),
-                                    np.array(self.probe_p_scheme, float).reshape(shape),
-                                    {"units": "Pa",
-                                     "long_name": "wall pressure at probe (scheme's own method)"})
-        ds["front_x"] = (("probe_time",), np.array(self.front_x, float),
-                         {"units": "m", "long_name": "surge front position (largest x of fluid "
-                          "with y < 3 dx)"})
-        ds.attrs.update(attrs)
-        return ds
+        return run_dataset(ids, np.array(self.snap_t, float), self.probe_names, self.px, self.py,
+                           np.array(self.probe_t, float),
+                           np.array(self.probe_p, float).reshape(shape),
+                           np.array(self.probe_p_scheme, float).reshape(shape)
+                           if self.has_scheme_pressure else None,
+                           np.array(self.front_x, float), attrs, fields)
+
+
+def coordinate_attrs():
+    """Attributes of the coordinate variables of a run file."""
+    return {"time": {"units": "s", "long_name": "simulated time of snapshot",
+                     "standard_name": "time"},
+            "particle": {"long_name": "fluid particle id"},
+            "probe_time": {"units": "s", "long_name": "simulated time of probe sample"},
+            "probe": {"long_name": "probe name"},
+            "probe_x": {"units": "m", "long_name": "probe x position"},
+            "probe_y": {"units": "m", "long_name": "probe y position"}}
+
+
+def probe_attrs():
+    """Attributes of the probe series of a run file."""
+    return {"probe_p": {"units": "Pa", "long_name": "wall pressure at probe (core method)",
+                        "method": PROBE_METHOD},
+            "probe_p_scheme": {"units": "Pa",
+                               "long_name": "wall pressure at probe (scheme's own method)"},
+            "front_x": {"units": "m", "long_name": "surge front position (largest x of fluid "
+                        "with y < 3 dx)"}}
+
+
+def run_dataset(ids, snap_t, probe_names, px, py, probe_t, probe_p, probe_p_scheme, front_x,
+                attrs, fields):
+    """A run's xarray Dataset following the output contract; ``fields`` {name: (time,
+    particle) array} of SNAPSHOT_FIELDS, or None to leave them out (sphbc.stream adds them
+    chunk by chunk); ``probe_p_scheme`` None when the scheme has no wall pressure."""
+    import xarray as xr  # imported here: it costs a second at start-up
+    ca = coordinate_attrs()
+    ds = xr.Dataset(coords={
+        "time": ("time", snap_t, ca["time"]),
+        "particle": ("particle", ids, ca["particle"]),
+        "probe_time": ("probe_time", probe_t, ca["probe_time"]),
+        "probe": ("probe", np.array(probe_names, dtype=object), ca["probe"]),
+        "probe_x": ("probe", px, ca["probe_x"]),
+        "probe_y": ("probe", py, ca["probe_y"]),
+    })
+    for name, (units, long_name, std) in SNAPSHOT_FIELDS.items():
+        if fields is None:
+            break
+        a = {"units": units, "long_name": f"fluid particle {long_name}"}
+        if std:
+            a["standard_name"] = std
+        ds[name] = (("time", "particle"), fields[name], a)
+    pa = probe_attrs()
+    ds["probe_p"] = (("probe_time", "probe"), probe_p, pa["probe_p"])
+    if probe_p_scheme is not None:
+        ds["probe_p_scheme"] = (("probe_time", "probe"), probe_p_scheme, pa["probe_p_scheme"])
+    ds["front_x"] = (("probe_time",), front_x, pa["front_x"])
+    ds.attrs.update(attrs)
+    return ds
 
 
 def write_netcdf(ds, path):

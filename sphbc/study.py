@@ -62,7 +62,8 @@ def run_schemes(case, schemes, out_dir, workers=1, **config):
 
 def combine(paths):
     """Concatenate single-run datasets {scheme: path} along a new ``scheme`` dimension."""
-    runs = [xr.open_dataset(p).load() for p in paths.values()]
+    from .stream import open_run
+    runs = [open_run(p).load() for p in paths.values()]
     names = list(paths)
     per_run = {k: [ds.attrs.get(k, "") for ds in runs] for k in PER_RUN_ATTRS}
     for ds in runs:
@@ -165,7 +166,8 @@ def summarise(paths, refused, out_dir, times=None):
     from .record import write_netcdf
     study_path = Path(out_dir) / "study.nc"
     write_netcdf(combine(paths), study_path)
-    rows = [run_metrics(xr.open_dataset(p)) for p in paths.values()]
+    from .stream import open_run
+    rows = [run_metrics(open_run(p)) for p in paths.values()]
     rows += [{"scheme": s, "status": f"refused: {r}", "steps": 0, "wall_time_s": 0.0}
              for s, r in refused.items()]
     write_table(rows, out_dir)

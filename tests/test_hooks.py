@@ -175,7 +175,8 @@ def test_every_hook_spec_is_called_on_a_run(installed_recorder, tmp_path):
     assert calls.count("sphbc_step_end") == resumed.step_count  # the resumed run goes on
     import xarray as xr
     with xr.open_dataset(path) as ds:
-        assert ds.attrs["recorder_calls"] == calls.index("sphbc_output_attrs") + 1
+        # the file's attributes are those of the last call (sphbc.stream finalises it)
+        assert ds.attrs["recorder_calls"] == len(calls) - calls[::-1].index("sphbc_output_attrs")
 
 
 def test_sphbc_register_schemes_is_how_builtins_arrive():
