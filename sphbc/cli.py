@@ -90,6 +90,10 @@ def cmd_compare(args):
     # output does not depend on the thread count, and processes scale better than threads);
     # in this process only if a scheme was registered from Python (workers cannot see it)
     catalogue = load_schemes()
+    unknown = [s for s in schemes if s not in catalogue]
+    if unknown:
+        raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
+                         + ", ".join(sorted(catalogue)))
     runtime = any(getattr(catalogue.get(s), "provider", "") == "<runtime>" for s in schemes)
     auto = 1 if runtime else min(len(schemes), os.cpu_count() or 1)
     workers = auto if args.workers is None else args.workers

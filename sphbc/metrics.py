@@ -169,6 +169,17 @@ def time_mean(t, p, t0, t1, step=1e-3):
     return float(np.mean(np.interp(grid, t[order], p[order])))
 
 
+def required_reference(name):
+    """The series ``name`` read, for a study that cannot go on without it: a missing file
+    stops the script with one line naming it and where it was looked for."""
+    path = reference_path(name)
+    if path is None:
+        raise SystemExit(f"sphbc: error: {ABSENT}: {name} (not in the package or in "
+                         f"{REFERENCE_ENV}={shared_reference_dir() or 'unset'}); point "
+                         f"{REFERENCE_ENV} at the reference series (README, Reference data)")
+    return read_reference(path)
+
+
 def read_reference(path):
     """Read a reference CSV with '#' provenance header lines; returns {column: array}."""
     with open(path) as fh:

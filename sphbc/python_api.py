@@ -137,6 +137,11 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
         schemes = [s.strip() for s in schemes.split(",") if s.strip()]
     if not schemes or not all(isinstance(s, str) for s in schemes):
         raise ConfigError(f"schemes = {schemes!r}: must be scheme names (sphbc schemes)")
+    known = load_schemes()
+    unknown = [s for s in schemes if s not in known]
+    if unknown:
+        raise ConfigError(f"schemes: {unknown[0]!r} is not a scheme; registered: "
+                          + ", ".join(sorted(known)))
     if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
         raise ConfigError(f"workers = {workers!r}: must be an integer >= 1")
     out_dir = os.fspath(out) if out is not None else str(_temp_dir() / "compare")

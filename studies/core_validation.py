@@ -64,7 +64,7 @@ def hydrostatic(args):
 def dambreak(args):
     import xarray as xr
     from sphbc import metrics as M
-    b1 = M.read_reference(M.reference_path("buchner2002_P1.csv"))
+    b1 = M.required_reference("buchner2002_P1.csv")
     configs = [{"case": "dambreak", "scheme": s, "resolution": args.resolution,
                 "t_end": args.t_end, "out": str(OUT / f"dambreak-{s}-{args.resolution}{args.tag}.nc"),
                 "settings": dict(args.set)} for s in args.schemes]
@@ -96,7 +96,7 @@ def surge(args):
     import numpy as np
     import xarray as xr
     from sphbc import metrics as M
-    refs = {k: M.read_reference(M.reference_path(f"martin_moyce1952_surge_{k}.csv"))
+    refs = {k: M.required_reference(f"martin_moyce1952_surge_{k}.csv")
             for k in ("a1p125in", "a2p25in")}
     configs = [{"case": "dambreak", "scheme": s, "resolution": args.resolution, "t_end": 0.6,
                 "out": str(OUT / f"surge-{s}-{args.resolution}{args.tag}.nc"),

@@ -115,8 +115,8 @@ def _run_configs(configs):
 
 def _reference(name):
     """A reference curve (sphbc/reference or SPHBC_REFERENCE_DIR) as {column: array}."""
-    from sphbc.metrics import read_reference, reference_path
-    return read_reference(reference_path(name))
+    from sphbc.metrics import required_reference
+    return required_reference(name)
 
 
 def study_compare(args, case, schemes, times, t_end=None, settings=None, dt_out=0.01):
@@ -178,7 +178,7 @@ def study_wall(args):
     out_dir = OUT / f"wall-{res}"
     paths, refused = _runs("dambreak", SCHEMES, out_dir, args.reuse, resolution=res,
                            dt_out=0.02, probes=probes)
-    ref = M.read_reference(M.reference_path(BUCHNER_P1))
+    ref = M.required_reference(BUCHNER_P1)
     tr, pr = ref["t_nd"], ref["p_nd"]
     runs = {s: xr.open_dataset(p) for s, p in paths.items()}
 

@@ -81,6 +81,8 @@ def test_compare_refuses_bad_schemes_and_workers():
         sphbc.compare("dambreak", schemes=[], **TINY)
     with pytest.raises(sphbc.ConfigError, match="workers"):
         sphbc.compare("dambreak", schemes="mirror", workers=0, **TINY)
+    with pytest.raises(sphbc.ConfigError, match="'nosuch' is not a scheme"):
+        sphbc.compare("dambreak", schemes="mirror,nosuch", **TINY)
 
 
 def test_plots_return_figures_and_save_only_with_a_path(tmp_path):

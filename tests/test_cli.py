@@ -280,3 +280,12 @@ def _read_csv(path):
     import csv
     with open(path, newline="") as fh:
         return {row["scheme"]: row for row in csv.DictReader(fh)}
+
+
+def test_compare_refuses_an_unknown_scheme_before_running(tmp_path, capsys):
+    rc = cli.main(["compare", "hydrostatic", "--schemes", "mirror,nosuch", "--resolution", "8",
+                   "--t-end", "0.01", "--out", str(tmp_path / "c")])
+    assert rc == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "'nosuch' is not a scheme" in err[0] and "mirror" in err[0]
+    assert not (tmp_path / "c").exists()

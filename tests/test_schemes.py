@@ -353,7 +353,7 @@ def dam_break(request, tmp_path_factory):
 # documented defaults.  Each is a strict xfail, so the assertion still runs and the suite
 # fails the day the scheme starts meeting it (then delete the entry), and the day it fails
 # otherwise (another message, or the measured value outside the band: conftest.Finding).  Measured values
-# from `python -m pytest tests/test_schemes.py` on 2026-12-13; see README "Findings".
+# from `python -m pytest tests/test_schemes.py` on 2026-12-13; see studies/RESULTS.md "Findings".
 ONSET = r"^onset t\* = (\S+)$"
 FINDINGS = {
     ("settles", "monaghan"): Finding(
@@ -363,7 +363,7 @@ FINDINGS = {
         r"^max speed (\S+) sqrt\(gH\)", (0.05, 0.25)),
     ("onset", "monaghan"): Finding(
         "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the front reaches the "
-        "wall (README findings)", ONSET, (2.74, 2.85)),
+        "wall (studies/RESULTS.md, Findings)", ONSET, (2.74, 2.85)),
     ("onset", "adami"): Finding(
         "measured t* = 2.940 at H/dx = 20 (2.806 at 40, 3.021 at 80): the no-slip wall's "
         "viscous term brakes the thin surge tip along the floor; free slip (no wall "
