@@ -199,8 +199,9 @@ def first_step_time(case, scheme, resolution, cold):
 
 def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=None,
           settings=None, t_start=None, bare=False, startup=False, cold=False, fresh=False,
-          say=print):
-    """Time ``steps`` steps in motion; return the figures as a dict."""
+          say=print, repeat=3):
+    """Time ``repeat`` blocks of ``steps`` steps in motion, one after the other; return the
+    figures of the fastest block as a dict (``block_walls_s``: every block's wall time)."""
     import numba
     from . import solver
     from .errors import ConfigError
@@ -218,15 +219,21 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     _advance(sim, 2)  # compile anything left, settle the scheme's state
     hooks = HookTimer(sim.pm)
     sums = SumTimer(solver, _rate_kernel_name(solver))
-    ev0, st0 = sim.evaluations, sim.step_count
-    rb0 = getattr(sim, "list_rebuilds", 0)
-    t0 = time.perf_counter()
+    blocks = []  # (wall, sums, hooks, evaluations, steps, rebuilds, t0_sim) per block
     try:
-        _advance(sim, steps)
+        for _ in range(repeat):
+            ev0, st0, t_sim0 = sim.evaluations, sim.step_count, sim.t
+            rb0 = getattr(sim, "list_rebuilds", 0)
+            sums.total = hooks.total = 0.0
+            t0 = time.perf_counter()
+            _advance(sim, steps)
+            blocks.append((time.perf_counter() - t0, sums.total, hooks.total,
+                           sim.evaluations - ev0, sim.step_count - st0,
+                           getattr(sim, "list_rebuilds", 0) - rb0, sim.t - t_sim0))
     finally:
-        wall = time.perf_counter() - t0
         sums.restore()
-    ev, st = sim.evaluations - ev0, sim.step_count - st0
+    # the fastest block: the machine's other load only ever slows a block down
+    wall, sum_t, hook_t, ev, st, rebuilt, simulated = min(blocks)
     n = sim.fluid.n
     nf, nv = mean_neighbours(sim)
     rebuilds = getattr(sim, "list_rebuilds", None)
@@ -235,20 +242,22 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
         "t": sim.t, "steps": st, "fluid_particles": n, "virtual_particles": sim.virtual.n,
         "mean_fluid_neighbours": round(nf, 2), "mean_virtual_neighbours": round(nv, 2),
         "evaluations_per_step": ev / st,
-        "list_rebuilds_per_step": (ev / st if rebuilds is None else (rebuilds - rb0) / st),
+        "list_rebuilds_per_step": ev / st if rebuilds is None else rebuilt / st,
         "ms_per_step": 1e3 * wall / st,
         "particle_evaluations_per_s": n * ev / wall,
         "particle_steps_per_s": n * st / wall,
-        "simulated_s_per_wall_s": None,
-        "share_fluid_sums": sums.total / wall,
-        "share_scheme_hooks": hooks.total / wall,
-        "share_other": 1.0 - (sums.total + hooks.total) / wall,
+        "simulated_s_per_wall_s": None,  # set below
+        "share_fluid_sums": sum_t / wall,
+        "share_scheme_hooks": hook_t / wall,
+        "share_other": 1.0 - (sum_t + hook_t) / wall,
         "peak_rss_mb": round(_rss_mb(), 1),
         "bytes_per_particle": round((_rss_mb() - rss0) * 2 ** 20 / max(n + sim.virtual.n, 1)),
         "threads": numba.get_num_threads(), "threading_layer": numba.threading_layer(),
         "integrator": sim.numerics["integrator"], "wall_s": wall,
     }
-    res["simulated_s_per_wall_s"] = (sim.t - t_start) / wall if t_start else None
+    res["simulated_s_per_wall_s"] = simulated / wall
+    res["repeat"] = repeat
+    res["block_walls_s"] = [round(b[0], 4) for b in blocks]
     if bare:
         res["bare_loop_particle_evaluations_per_s"] = bare_rate(sim)
         res["full_over_bare"] = res["particle_evaluations_per_s"] / res["bare_loop_particle_evaluations_per_s"]
@@ -262,8 +271,9 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
 def report(res):
     """Human-readable lines of a bench result."""
     lines = [
-        f"{res['case']}/{res['scheme']} H/dx {res['resolution']}, {res['steps']} steps from "
-        f"t = {res['t_start']} s ({res['integrator']}), {res['threads']} threads "
+        f"{res['case']}/{res['scheme']} H/dx {res['resolution']}, the fastest of "
+        f"{res['repeat']} blocks of {res['steps']} steps from t = {res['t_start']} s "
+        f"({res['integrator']}), {res['threads']} threads "
         f"({res['threading_layer']})",
         f"particles: {res['fluid_particles']} fluid, {res['virtual_particles']} virtual; mean "
         f"neighbours {res['mean_fluid_neighbours']} fluid + {res['mean_virtual_neighbours']} virtual",
@@ -289,7 +299,10 @@ def add_arguments(parser):
     parser.add_argument("case", nargs="?", default="dambreak")
     parser.add_argument("--scheme", default="liu-shao")
     parser.add_argument("--resolution", type=int, default=80, help="H/dx (default 80)")
-    parser.add_argument("--steps", type=int, default=100, help="timed steps (default 100)")
+    parser.add_argument("--steps", type=int, default=100, help="steps per timed block "
+                        "(default 100)")
+    parser.add_argument("--repeat", type=int, default=3, help="timed blocks, one after the "
+                        "other; the fastest is reported (default 3)")
     parser.add_argument("--threads", type=int, default=None, help="numba threads")
     parser.add_argument("--t-start", type=float, default=None,
                         help="simulated time of the timed steps' start (dam break: 0.3 s)")
@@ -310,6 +323,8 @@ def main(args):
     from .params import parse_value
     if args.steps < 1:
         raise ConfigError(f"--steps = {args.steps}: must be an integer >= 1")
+    if args.repeat < 1:
+        raise ConfigError(f"--repeat = {args.repeat}: must be an integer >= 1")
     settings = {}
     for s in args.set:
         if "=" not in s:
@@ -318,7 +333,7 @@ def main(args):
         settings[k.strip()] = parse_value(v)
     res = bench(args.case, args.scheme, args.resolution, args.steps, args.threads, settings,
                 args.t_start, args.bare, args.startup, args.cold, args.fresh,
-                say=lambda s: print(s, file=sys.stderr))
+                say=lambda s: print(s, file=sys.stderr), repeat=args.repeat)
     for line in report(res):
         print(line)
     if args.json:

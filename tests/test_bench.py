@@ -39,7 +39,8 @@ def test_bench_reports_in_motion_and_reuses_its_start(tmp_path, monkeypatch, cap
 
 
 def test_bench_refuses_bad_input_in_one_line(capsys):
-    for args, field in ((["--steps", "0"], "--steps"), (["--threads", "999"], "--threads"),
+    for args, field in ((["--steps", "0"], "--steps"), (["--repeat", "0"], "--repeat"),
+                        (["--threads", "999"], "--threads"),
                         (["--resolution", "2"], "resolution"), (["--scheme", "nope"], "scheme")):
         assert cli.main(["bench", *args]) == 2
         err = capsys.readouterr().err.strip().splitlines()
