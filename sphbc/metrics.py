@@ -8,6 +8,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from .geometry import Wall, distance_to_walls, inside_obstacles, tank
 
@@ -189,6 +190,74 @@ def read_reference(path):
     return {n: data[:, k] for k, n in enumerate(names)}
 
 
+@njit(cache=True)
+def _plane_residuals(x, y, p, near, start, index, dx, out, fallback):
+    """For each particle i = near[q] (neighbours index[start[q]:start[q + 1]]): p_i minus
+    the value at x_i of the plane fitted by weighted least squares to its neighbours
+    j != i (weights as below; normal equations in the scaled offsets r/dx, solved with
+    partial pivoting); NaN where fewer than three.  ``fallback[q]`` is set where the
+    3 x 3 system is near singular (collinear neighbours): the caller solves those with
+    numpy's lstsq (minimum-norm), as the plain version did for every particle."""
+    for q in range(near.shape[0]):
+        i = near[q]
+        fallback[q] = False
+        n = np.zeros((3, 4))  # normal matrix | right-hand side
+        m = 0
+        for e in range(start[q], start[q + 1]):
+            j = index[e]
+            if j == i:
+                continue
+            m += 1
+            rx = (x[j] - x[i]) / dx
+            ry = (y[j] - y[i]) / dx
+            d = np.sqrt(rx * rx + ry * ry)
+            w2 = (1.0 - d / 2.0) ** 4 * (1.0 + 2.0 * d)  # the squared weight
+            row = (1.0, rx, ry)
+            for a in range(3):
+                for b in range(3):
+                    n[a, b] += w2 * row[a] * row[b]
+                n[a, 3] += w2 * row[a] * p[j]
+        if m < 3:
+            out[q] = np.nan
+            continue
+        scale = max(n[0, 0], n[1, 1], n[2, 2])
+        for c in range(3):
+            piv = c
+            for r in range(c + 1, 3):
+                if abs(n[r, c]) > abs(n[piv, c]):
+                    piv = r
+            if abs(n[piv, c]) <= 1e-6 * scale:  # cond above ~1e6: lstsq instead
+                fallback[q] = True
+                break
+            for k in range(4):
+                n[c, k], n[piv, k] = n[piv, k], n[c, k]
+            for r in range(c + 1, 3):
+                f = n[r, c] / n[c, c]
+                for k in range(c, 4):
+                    n[r, k] -= f * n[c, k]
+        if fallback[q]:
+            out[q] = np.nan
+            continue
+        coef = np.zeros(3)
+        for c in range(2, -1, -1):
+            acc = n[c, 3]
+            for k in range(c + 1, 3):
+                acc -= n[c, k] * coef[k]
+            coef[c] = acc / n[c, c]
+        out[q] = p[i] - coef[0]
+    return out
+
+
+def _plane_residual_lstsq(x, y, p, i, j, dx):
+    """The plain version's fit for one particle (numpy lstsq, minimum norm)."""
+    rx, ry = x[j] - x[i], y[j] - y[i]
+    d = np.hypot(rx, ry) / dx
+    w = np.sqrt((1 - d / 2) ** 4 * (1 + 2 * d))
+    a = np.stack([np.ones_like(rx), rx, ry], 1) * w[:, None]
+    coef, *_ = np.linalg.lstsq(a, p[j] * w, rcond=None)
+    return p[i] - coef[0]
+
+
 def near_wall_roughness(ds, t0, t1, band=3.0, radius=2.0):
     """Near-wall pressure roughness (PHYSICS.md): RMS over snapshots t0 <= t <= t1 and over
     fluid particles within ``band`` dx of a wall of (p_i - a) / (rho0 g H), a the value at
@@ -207,18 +276,13 @@ def near_wall_roughness(ds, t0, t1, band=3.0, radius=2.0):
         p = ds["p"].values[k].astype(float)
         near = np.nonzero(distance_to_walls(x, y, walls) < band * dx)[0]
         nb = find_neighbours(x[near], y[near], x, y, radius * dx)
-        for q, i in enumerate(near):
+        flag = np.zeros(near.size, np.bool_)
+        r = _plane_residuals(x, y, p, near, nb.start, nb.index, dx, np.empty(near.size), flag)
+        for q in np.nonzero(flag)[0]:
             j = nb.of(q)
-            j = j[j != i]
-            if j.size < 3:
-                continue
-            rx, ry = x[j] - x[i], y[j] - y[i]
-            d = np.hypot(rx, ry) / dx
-            w = np.sqrt((1 - d / 2) ** 4 * (1 + 2 * d))
-            A = np.stack([np.ones_like(rx), rx, ry], 1) * w[:, None]
-            coef, *_ = np.linalg.lstsq(A, p[j] * w, rcond=None)
-            resid.append((p[i] - coef[0]) / (rho0 * g * H))
-    if not resid:
+            r[q] = _plane_residual_lstsq(x, y, p, near[q], j[j != near[q]], dx)
+        resid.append(r[np.isfinite(r)] / (rho0 * g * H))
+    r = np.concatenate(resid) if resid else np.zeros(0)
+    if not r.size:
         return math.nan, 0
-    r = np.asarray(resid)
     return float(np.sqrt(np.mean(r ** 2))), int(r.size)

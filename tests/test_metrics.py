@@ -4,6 +4,8 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from hypothesis import given
+from hypothesis import strategies as st
 
 from sphbc import metrics
 
@@ -126,3 +128,34 @@ def test_reference_files_keep_their_provenance_and_parse(path):
     n = {len(col) for col in data.values()}
     assert len(n) == 1 and n.pop() >= 5, f"{path.name}: ragged or fewer than 5 rows"
     assert all(np.isfinite(col).all() for col in data.values()), f"{path.name}: non-numbers"
+
+
+@given(seed=st.integers(0, 2 ** 31), n=st.integers(1, 40), collinear=st.booleans())
+def test_plane_fit_equals_the_lstsq_of_the_plain_version(seed, n, collinear):
+    """The jitted near-wall plane fit (normal equations, pivoting) gives the residual of
+    numpy's lstsq fit particle by particle; collinear neighbours (a singular system) go to
+    the lstsq fallback and fewer than three neighbours give NaN."""
+    from sphbc.metrics import _plane_residual_lstsq, _plane_residuals
+    from sphbc.neighbours import find_neighbours
+    rng = np.random.default_rng(seed)
+    dx = 0.01
+    x = rng.uniform(0, 6 * dx, n)
+    y = np.full(n, 0.5 * dx) if collinear else rng.uniform(0, 6 * dx, n)
+    p = rng.normal(1e3, 1e2, n) + 5e3 * x
+    near = np.arange(n)
+    nb = find_neighbours(x, y, x, y, 2.0 * dx)
+    flag = np.zeros(n, np.bool_)
+    got = _plane_residuals(x, y, p, near, nb.start, nb.index, dx, np.empty(n), flag)
+    for q in range(n):
+        j = nb.of(q)
+        j = j[j != q]
+        if j.size < 3:
+            assert np.isnan(got[q]) and not flag[q]
+            continue
+        want = _plane_residual_lstsq(x, y, p, q, j, dx)
+        if flag[q]:
+            assert np.isnan(got[q])
+        else:
+            assert got[q] == pytest.approx(want, rel=1e-9, abs=1e-9 * np.abs(p).max())
+    if collinear:
+        assert all(flag[q] for q in range(n) if (nb.of(q) != q).sum() >= 3)
