@@ -86,20 +86,21 @@ def cmd_compare(args):
     probes = dict(_probe(p) for p in args.probe)
     schemes = args.schemes.split(",") if args.schemes else sorted(load_schemes())
     out = args.out or f"compare-{case_label(args.case)}"
-    # default: one process per scheme up to the number of cores, one thread each (the
-    # output does not depend on the thread count, and processes scale better than threads);
-    # in this process only if a scheme was registered from Python (workers cannot see it)
+    # default: one process per scheme, the cores shared out as threads (at least one each;
+    # the output does not depend on the thread count, and processes scale better than
+    # threads); in this process only if a scheme was registered from Python (spawned
+    # workers cannot see it)
     catalogue = load_schemes()
     unknown = [s for s in schemes if s not in catalogue]
     if unknown:
         raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
                          + ", ".join(sorted(catalogue)))
     runtime = any(getattr(catalogue.get(s), "provider", "") == "<runtime>" for s in schemes)
-    auto = 1 if runtime else min(len(schemes), os.cpu_count() or 1)
-    workers = auto if args.workers is None else args.workers
+    workers = (1 if runtime else len(schemes)) if args.workers is None else args.workers
     if workers < 1:
         raise SphbcError(f"--workers = {workers}: must be >= 1")
-    threads = args.threads or (1 if workers > 1 else None)
+    threads = args.threads or (max(1, (os.cpu_count() or 1) // workers) if workers > 1
+                               else None)
     path, rows = compare(args.case, schemes, out, workers=workers,
                          resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
                          settings=settings, probes=probes, threads=threads)
@@ -165,8 +166,8 @@ def build_parser():
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     cmp_.add_argument("--threads", type=int, default=None, help="numba threads per run")
     cmp_.add_argument("--workers", type=int, default=None,
-                      help="runs in parallel processes (default: one per scheme up to the "
-                      "number of cores, one thread each)")
+                      help="runs in parallel processes (default: one per scheme, the cores "
+                      "shared out as their threads)")
     plot = sub.add_parser("plot", help="figures of a run or study netCDF file")
     plot.add_argument("file")
     plot.add_argument("--out", default=None, help="folder (default: beside the file)")
