@@ -183,7 +183,7 @@ def test_kept_query_finds_what_a_fresh_search_finds(n_src, n_q, exclude_self, sk
     assert _as_sets(got) == _as_sets(CellGrid(sx2, sy2, radius).query(qx2, qy2, exclude_self))
     if n_src:
         sx3 = sx2.copy()
-        sx3[0] += 1.01 * skin
+        sx3[0] = sx[0] + 1.01 * skin  # more than the skin from where the candidates were made
         got = kq.query(sx3, sy2, qx2, qy2, exclude_self)
         assert kq.searches == 2
         assert _as_sets(got) == _as_sets(CellGrid(sx3, sy2, radius).query(qx2, qy2,
