@@ -101,9 +101,15 @@ def cmd_compare(args):
         raise SphbcError(f"--workers = {workers}: must be >= 1")
     threads = args.threads or (max(1, (os.cpu_count() or 1) // workers) if workers > 1
                                else None)
-    path, rows = compare(args.case, schemes, out, workers=workers,
-                         resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
-                         settings=settings, probes=probes, threads=threads)
+    from .study import StudyInterrupted
+    try:
+        path, rows = compare(args.case, schemes, out, workers=workers,
+                             resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
+                             settings=settings, probes=probes, threads=threads)
+    except StudyInterrupted as stop:
+        print(f"sphbc: study interrupted during {stop.scheme}; its file and the runs that "
+              f"finished are in {out}/ (no study.nc)", file=sys.stderr)
+        return 128 + stop.signum
     for r in rows:
         print(f"{r['scheme']}: {r['status']}; {r['steps']} steps, wall {r['wall_time_s']:.1f} s")
     print(f"wrote {path}, {out}/metrics.csv, {out}/metrics.md")

@@ -11,7 +11,7 @@ import csv
 import math
 import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -23,15 +23,27 @@ PER_RUN_ATTRS = ("scheme_params", "scheme_provider", "status", "steps", "wall_ti
                  "threads", "history", "title")
 
 
+class StudyInterrupted(Exception):
+    """A run of the study was stopped by SIGINT or SIGTERM (``signum``): the study stops
+    after it, keeping the runs that finished and the interrupted run's file."""
+
+    def __init__(self, scheme, signum):
+        super().__init__(f"interrupted during {scheme}")
+        self.scheme, self.signum = scheme, signum
+
+
 def _run(config):
-    """Run one scheme: (path, None), or (None, reason) when the scheme refuses the case
-    with a one-line SphbcError, so that the other schemes still run."""
-    from .api import run_case
+    """Run one scheme: (path, None, signal number or None), or (None, reason, None) when
+    the scheme refuses the case with a one-line SphbcError, so that the other schemes
+    still run.  The signal number is set when a signal stopped the run."""
+    from .api import execute
     from .errors import SphbcError
     try:
-        return run_case(config), None
+        sim, path = execute(config)
     except SphbcError as exc:
-        return None, str(exc)
+        return None, str(exc), None
+    stopped = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
+    return path, None, stopped
 
 
 def run_schemes(case, schemes, out_dir, workers=1, **config):
@@ -49,14 +61,26 @@ def run_schemes(case, schemes, out_dir, workers=1, **config):
     label = case_label(case)
     configs = [dict(config, case=case, scheme=s, out=str(Path(out_dir) / f"{label}-{s}.nc"))
                for s in schemes]
+    results = {}
     if workers > 1:
         with ProcessPoolExecutor(max_workers=workers,
                                  mp_context=multiprocessing.get_context("spawn")) as pool:
-            results = list(pool.map(_run, configs))
+            futures = {pool.submit(_run, c): s for c, s in zip(configs, schemes)}
+            for done in as_completed(futures):
+                results[futures[done]] = done.result()
+                if results[futures[done]][2]:  # a signal: start nothing more
+                    for f in futures:
+                        f.cancel()
     else:
-        results = [_run(c) for c in configs]
-    paths = {s: path for s, (path, _) in zip(schemes, results) if path}
-    refused = {s: why for s, (path, why) in zip(schemes, results) if not path}
+        for c, s in zip(configs, schemes):
+            results[s] = _run(c)
+            if results[s][2]:
+                break
+    stopped = next(((s, r[2]) for s, r in results.items() if r[2]), None)
+    if stopped:
+        raise StudyInterrupted(*stopped)
+    paths = {s: results[s][0] for s in schemes if results[s][0]}
+    refused = {s: results[s][1] for s in schemes if not results[s][0]}
     return paths, refused
 
 

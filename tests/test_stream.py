@@ -298,3 +298,21 @@ def test_peak_memory_does_not_grow_with_the_number_of_snapshots(tmp_path):
     few, many = peak("0.05"), peak("0.00025")
     print(f"peak RSS: 3 snapshots {few:.1f} MB, 401 snapshots {many:.1f} MB")
     assert many - few < 20.0
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_compare_stops_the_whole_study_on_a_signal(tmp_path, sig):
+    """A signal during a study's run finalises that run as interrupted and starts no other
+    (exit 130 / 143, no study.nc)."""
+    out = tmp_path / "study"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphbc.cli", "compare", "dambreak", "--schemes",
+         "liu-shao,mirror", "--workers", "1", "--resolution", "10", "--threads", "1",
+         "--t-end", T_END, "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    _, _, stderr = stop_after(proc, out / "dambreak-liu-shao.nc", 2, sig)
+    assert proc.returncode == 128 + sig, stderr
+    assert "study interrupted during liu-shao" in stderr
+    with xr.open_dataset(out / "dambreak-liu-shao.nc") as ds:
+        assert ds.attrs["status"] == "interrupted"
+    assert not (out / "dambreak-mirror.nc").exists() and not (out / "study.nc").exists()
