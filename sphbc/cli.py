@@ -105,7 +105,8 @@ def cmd_compare(args):
     try:
         path, rows = compare(args.case, schemes, out, workers=workers,
                              resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
-                             settings=settings, probes=probes, threads=threads)
+                             settings=settings, probes=probes, threads=threads,
+                             resume=args.resume)
     except StudyInterrupted as stop:
         print(f"sphbc: study interrupted during {stop.scheme}; its file and the runs that "
               f"finished are in {out}/ (no study.nc)", file=sys.stderr)
@@ -171,6 +172,9 @@ def build_parser():
     cmp_.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y")
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     cmp_.add_argument("--threads", type=int, default=None, help="numba threads per run")
+    cmp_.add_argument("--resume", action="store_true",
+                      help="keep the runs in --out that finished with the same configuration, "
+                      "resume the cut-off ones, run the missing ones")
     cmp_.add_argument("--workers", type=int, default=None,
                       help="runs in parallel processes (default: one per scheme, the cores "
                       "shared out as their threads)")

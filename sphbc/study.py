@@ -42,6 +42,8 @@ def _run(config):
         sim, path = execute(config)
     except SphbcError as exc:
         return None, str(exc), None
+    if sim is None:  # resume: the run had finished (completed or diverged), kept as it is
+        return path, None, None
     stopped = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
     return path, None, stopped
 

@@ -316,3 +316,24 @@ def test_compare_stops_the_whole_study_on_a_signal(tmp_path, sig):
     with xr.open_dataset(out / "dambreak-liu-shao.nc") as ds:
         assert ds.attrs["status"] == "interrupted"
     assert not (out / "dambreak-mirror.nc").exists() and not (out / "study.nc").exists()
+
+
+def test_compare_resume_skips_finished_runs_and_resumes_a_cut_off_one(tmp_path):
+    """The shared skip rule: after a study stopped by SIGTERM, ``compare --resume`` resumes
+    the interrupted run (bit for bit an uninterrupted one), runs the missing one, and a
+    second ``--resume`` rewrites nothing."""
+    out = tmp_path / "study"
+    argv = ["compare", "dambreak", "--schemes", "liu-shao,mirror", "--workers", "1",
+            "--resolution", "10", "--threads", "1", "--t-end", T_END, "--out", str(out)]
+    proc = subprocess.Popen([sys.executable, "-m", "sphbc.cli", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    stop_after(proc, out / "dambreak-liu-shao.nc", 2, signal.SIGTERM)
+    assert proc.returncode == 143
+    assert cli.main([*argv, "--resume"]) == 0
+    assert (out / "study.nc").exists()
+    ref = tmp_path / "ref.nc"
+    assert cli.main(["run", *RUN, "--t-end", T_END, "--out", str(ref)]) == 0
+    assert_same_run(ref, out / "dambreak-liu-shao.nc")
+    stamps = {p.name: p.stat().st_mtime_ns for p in out.glob("dambreak-*.nc")}
+    assert cli.main([*argv, "--resume"]) == 0
+    assert {p.name: p.stat().st_mtime_ns for p in out.glob("dambreak-*.nc")} == stamps
