@@ -87,10 +87,15 @@ def run_schemes(case, schemes, out_dir, workers=1, **config):
 
 
 def combine(paths):
-    """Concatenate single-run datasets {scheme: path} along a new ``scheme`` dimension."""
+    """Concatenate single-run datasets {scheme: path} along a new ``scheme`` dimension (in
+    memory; :func:`write_study` writes the same to a file with bounded memory)."""
     from .stream import open_run
-    runs = [open_run(p).load() for p in paths.values()]
-    names = list(paths)
+    return _combine_datasets({s: open_run(p).load() for s, p in paths.items()})
+
+
+def _combine_datasets(datasets):
+    runs = list(datasets.values())
+    names = list(datasets)
     per_run = {k: [ds.attrs.get(k, "") for ds in runs] for k in PER_RUN_ATTRS}
     for ds in runs:
         for k in PER_RUN_ATTRS:
@@ -110,6 +115,50 @@ def combine(paths):
                                        else None))
     study.attrs["schemes"] = ",".join(names)
     return study
+
+
+def write_study(paths, study_path):
+    """Write :func:`combine` of the runs {scheme: path} to ``study_path`` one snapshot at a
+    time: the small variables are combined in memory, each particle field is copied run by
+    run and time by time into its (scheme, time, particle) variable (float32, compressed,
+    NaN where a run has no such time), so memory does not grow with schemes x snapshots."""
+    import netCDF4
+    from .record import SNAPSHOT_FIELDS
+    from .stream import open_run
+    cache = netCDF4.get_chunk_cache()
+    # no HDF5 chunk cache for the files opened here: it would keep every chunk read (the
+    # whole run) and every chunk written; whole chunks are read and written instead
+    netCDF4.set_chunk_cache(0, 0, 1.0)
+    runs = {s: open_run(p) for s, p in paths.items()}
+    try:
+        fields = [k for k in SNAPSHOT_FIELDS if any(k in ds for ds in runs.values())]
+        small = {s: ds.drop_vars([k for k in fields if k in ds]) for s, ds in runs.items()}
+        study = _combine_datasets({s: ds.load() for s, ds in small.items()})
+        study.to_netcdf(study_path, engine="netcdf4")
+        _copy_fields(study_path, runs, fields, study["time"].values, study.sizes["particle"])
+    finally:
+        for ds in runs.values():
+            ds.close()
+        netCDF4.set_chunk_cache(*cache)
+    return study_path
+
+
+def _copy_fields(study_path, runs, fields, times, n_particle):
+    """The particle fields of each run into the study file, one snapshot at a time."""
+    import netCDF4
+    with netCDF4.Dataset(study_path, "a") as nc:
+        for name in fields:
+            var = nc.createVariable(name, "f4", ("scheme", "time", "particle"), zlib=True,
+                                    complevel=1, fill_value=np.float32(np.nan),
+                                    chunksizes=(1, 1, max(n_particle, 1)))
+            template = next(ds[name] for ds in runs.values() if name in ds)
+            var.setncatts({k: v for k, v in template.attrs.items() if k != "_FillValue"})
+            for j, ds in enumerate(runs.values()):
+                if name not in ds:
+                    continue
+                where = np.searchsorted(times, ds["time"].values)
+                for k, t_index in enumerate(where):
+                    var[j, t_index, :] = ds[name][k].values.astype(np.float32)
 
 
 def run_metrics(ds):
@@ -189,9 +238,8 @@ def summarise(paths, refused, out_dir, times=None):
     """Write ``study.nc``, the metrics table and the figures of finished runs
     {scheme: path} (and refusals {scheme: reason}); return (study path, rows, figures)."""
     from .plots import plot_file
-    from .record import write_netcdf
     study_path = Path(out_dir) / "study.nc"
-    write_netcdf(combine(paths), study_path)
+    write_study(paths, study_path)
     from .stream import open_run
     rows = [run_metrics(open_run(p)) for p in paths.values()]
     rows += [{"scheme": s, "status": f"refused: {r}", "steps": 0, "wall_time_s": 0.0}

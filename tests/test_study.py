@@ -125,3 +125,31 @@ def test_p1_against_trixiparticles_at_the_same_resolution():
     score = {n: _p1_metrics(_p1_dataset(t, p, n), "probe_p", "P1_")["P1_rms_trixiparticles"]
              for n in (20, 40, 80)}
     assert score[40] < 1e-9 and score[80] > 0.05 and np.isnan(score[20])
+
+
+def test_study_file_written_run_by_run_equals_the_combined_dataset(tmp_path):
+    """write_study (particle fields copied one snapshot at a time) writes what combine +
+    write_netcdf wrote: the same variables, dims, dtypes, attributes and values, NaN after a
+    run that diverged early (the outer join on time)."""
+    from sphbc.api import execute
+    from sphbc.record import write_netcdf
+    from sphbc.study import combine, write_study
+    base = {"case": "dambreak", "resolution": 8, "t_end": 0.3, "dt_out": 0.01}
+    paths = {}
+    for scheme, settings in (("mirror", {}), ("liu-shao", {"max_speed_factor": 1.0})):
+        sim, paths[scheme] = execute({**base, "scheme": scheme, "settings": settings,
+                                      "out": str(tmp_path / f"{scheme}.nc")})
+    assert sim.status.startswith("diverged")
+    write_netcdf(combine(paths), tmp_path / "in_memory.nc")
+    write_study(paths, tmp_path / "streamed.nc")
+    with xr.open_dataset(tmp_path / "in_memory.nc") as a, \
+            xr.open_dataset(tmp_path / "streamed.nc") as b:
+        assert set(a.variables) == set(b.variables) and a.attrs == b.attrs
+        for k in a.variables:
+            assert (a[k].dims, a[k].dtype, a[k].attrs) == (b[k].dims, b[k].dtype, b[k].attrs), k
+            if a[k].dtype.kind == "f":
+                assert np.array_equal(a[k].values, b[k].values, equal_nan=True), k
+            else:
+                assert (a[k].values == b[k].values).all(), k
+        assert np.isnan(b["x"].sel(scheme="liu-shao").values[-1]).all()
+        assert np.isfinite(b["x"].sel(scheme="mirror").values).all()
