@@ -13,6 +13,7 @@ import sys
 import time
 
 import netCDF4
+import numba
 import numpy as np
 import pytest
 import xarray as xr
@@ -62,17 +63,17 @@ def stop_after(proc, path, n, sig):
     return seen, out, err
 
 
-def assert_same_run(a_path, b_path):
-    """Every variable equal bit for bit, every attribute equal but the volatile ones."""
+def assert_same_run(a_path, b_path, ignore=()):
+    """Every variable equal bit for bit, every attribute equal but the volatile ones (and
+    ``ignore``)."""
     with xr.open_dataset(a_path) as a, xr.open_dataset(b_path) as b:
         assert set(a.variables) == set(b.variables)
         for k in a.variables:
             assert a[k].dtype == b[k].dtype, k
             assert np.array_equal(a[k].values, b[k].values,
                                   equal_nan=a[k].dtype.kind == "f"), k
-        keys = set(a.attrs) | set(b.attrs)
-        assert {k: a.attrs.get(k) for k in keys - VOLATILE} \
-            == {k: b.attrs.get(k) for k in keys - VOLATILE}
+        keys = (set(a.attrs) | set(b.attrs)) - VOLATILE - set(ignore)
+        assert {k: a.attrs.get(k) for k in keys} == {k: b.attrs.get(k) for k in keys}
 
 
 @pytest.fixture(scope="module")
@@ -337,3 +338,20 @@ def test_compare_resume_skips_finished_runs_and_resumes_a_cut_off_one(tmp_path):
     stamps = {p.name: p.stat().st_mtime_ns for p in out.glob("dambreak-*.nc")}
     assert cli.main([*argv, "--resume"]) == 0
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("dambreak-*.nc")} == stamps
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two numba threads")
+def test_one_and_two_threads_write_identical_files(tmp_path):
+    """The same run with 1 and with 2 numba threads, in fresh processes: identical files
+    bit for bit (attributes too, but the thread count and the volatile ones)."""
+    paths = []
+    for threads in ("1", "2"):
+        out = tmp_path / f"t{threads}.nc"
+        argv = [sys.executable, "-m", "sphbc.cli", "run", "dambreak", "--scheme", "liu-shao",
+                "--resolution", "10", "--dt-out", "0.01", "--t-end", "0.1",
+                "--threads", threads, "--out", str(out)]
+        subprocess.run(argv, check=True, capture_output=True)
+        paths.append(out)
+    with xr.open_dataset(paths[0]) as a, xr.open_dataset(paths[1]) as b:
+        assert (a.attrs["threads"], b.attrs["threads"]) == (1, 2)
+    assert_same_run(*paths, ignore={"threads"})
