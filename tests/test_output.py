@@ -225,9 +225,6 @@ class StepEnds:
         self.times.append(sim.t)
 
 
-MirrorGhosts = sphbc.load_schemes()["mirror"].factory
-
-
 class NanMirror(MirrorGhosts):
     """mirror, whose correction puts a NaN into one particle's density in the first step
     that ends at or after ``nan_time`` (the guards see it at the end of that step)."""
