@@ -117,6 +117,7 @@ class DynamicBoundary:
         self.virtual.rho = np.ascontiguousarray(state["rho"], dtype=np.float64)
         self.virtual.p = pressure_array(self.virtual.rho, sim.rho0, sim.c0)
 
+
 PARAMS = {
     "min_density": Param("rho0", "floor of the wall particles' density after each "
                          "integration: rho0 (DualSPHysics: stops the walls absorbing fluid, "
