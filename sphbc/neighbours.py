@@ -58,11 +58,19 @@ def row_runs(i, qx, qy, x0, y0, cell, ncx, ncy):
     return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 1, ncx - 1)
 
 
+ALL, NOT_SELF, AFTER = 0, 1, 2  # scan_cells' ``skip``: none, source id i, positions <= i
+
+
 @njit(cache=True, parallel=True)
-def _query(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius, exclude_self):
-    """One pass: each query writes its hits into its own slot of a scratch array sized by
-    its candidates (the points in its 3 x 3 cells), then the hits are packed.  ``sx``,
-    ``sy``: the sources in cell order, so the three cells of a row are one contiguous run."""
+def scan_cells(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius, skip,
+               positions):
+    """CSR list of the sources within ``radius`` of each query point.  ``sx``, ``sy``: the
+    sources in cell order, so the three cells of a row are one contiguous run; entries are
+    their ids ``order[s]``, or their positions s in cell order with ``positions``.
+    ``skip``: ALL keeps every source, NOT_SELF drops source id i from query i, AFTER keeps
+    positions s > i only (queries in the same cell order: each pair once).  Each query
+    writes its hits into its own slot of a scratch array sized by its candidates (the
+    points in its 3 x 3 cells), then the hits are packed."""
     nq = qx.shape[0]
     r2max = radius * radius
     slot = np.zeros(nq + 1, np.int64)
@@ -82,12 +90,12 @@ def _query(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius, ex
             for jy in range(jy_lo, jy_hi):
                 for s in range(cell_start[jy * ncx + jx_lo], cell_start[jy * ncx + jx_hi + 1]):
                     j = order[s]
-                    if exclude_self and j == i:
+                    if (skip == NOT_SELF and j == i) or (skip == AFTER and s <= i):
                         continue
                     dx = qx[i] - sx[s]
                     dy = qy[i] - sy[s]
                     if dx * dx + dy * dy < r2max:
-                        scratch[slot[i] + found] = j
+                        scratch[slot[i] + found] = s if positions else j
                         found += 1
         start[i + 1] = found
     for i in range(nq):
@@ -150,9 +158,9 @@ class CellGrid:
         qx = np.ascontiguousarray(qx, dtype=np.float64)
         qy = np.ascontiguousarray(qy, dtype=np.float64)
         sx, sy = self._sorted_xy
-        start, index = _query(qx, qy, sx, sy, self.x0, self.y0,
-                              self.radius, self.ncx, self.ncy, self.cell_start, self.order,
-                              self.radius, exclude_self)
+        start, index = scan_cells(qx, qy, sx, sy, self.x0, self.y0, self.radius, self.ncx,
+                                  self.ncy, self.cell_start, self.order, self.radius,
+                                  NOT_SELF if exclude_self else ALL, False)
         return Neighbours(start, index)
 
 

@@ -18,48 +18,7 @@ member) lets each particle collect its share of the pairs in a fixed order.
 import numpy as np
 from numba import njit, prange
 
-from .neighbours import CellGrid, row_runs
-
-
-@njit(cache=True, parallel=True)
-def _build(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, radius, same_set):
-    """CSR list of the sources (in cell order, ``sx``, ``sy``) within ``radius`` of each
-    query (``qx``, ``qy``, also in their cell order); ``same_set`` keeps only the sources
-    after the query (s > k: each pair once).  Two passes: candidates counted, then hits
-    written and packed."""
-    nq = qx.shape[0]
-    r2max = radius * radius
-    slot = np.zeros(nq + 1, np.int64)
-    for k in prange(nq):
-        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(k, qx, qy, x0, y0, cell, ncx, ncy)
-        if jx_lo <= jx_hi:
-            for jy in range(jy_lo, jy_hi):
-                slot[k + 1] += cell_start[jy * ncx + jx_hi + 1] - cell_start[jy * ncx + jx_lo]
-    for k in range(nq):
-        slot[k + 1] += slot[k]
-    scratch = np.empty(slot[nq], np.int64)
-    start = np.zeros(nq + 1, np.int64)
-    for k in prange(nq):
-        jy_lo, jy_hi, jx_lo, jx_hi = row_runs(k, qx, qy, x0, y0, cell, ncx, ncy)
-        found = 0
-        if jx_lo <= jx_hi:
-            for jy in range(jy_lo, jy_hi):
-                for s in range(cell_start[jy * ncx + jx_lo], cell_start[jy * ncx + jx_hi + 1]):
-                    if same_set and s <= k:
-                        continue
-                    dx = qx[k] - sx[s]
-                    dy = qy[k] - sy[s]
-                    if dx * dx + dy * dy < r2max:
-                        scratch[slot[k] + found] = s
-                        found += 1
-        start[k + 1] = found
-    for k in range(nq):
-        start[k + 1] += start[k]
-    index = np.empty(start[nq], np.int64)
-    for k in prange(nq):
-        n = start[k + 1] - start[k]
-        index[start[k]:start[k + 1]] = scratch[slot[k]:slot[k] + n]
-    return start, index
+from .neighbours import AFTER, ALL, CellGrid, scan_cells
 
 
 @njit(cache=True)
@@ -131,9 +90,10 @@ class PairLists:
             self.fx_ref, self.fy_ref = x.copy(), y.copy()
             self.qx = np.ascontiguousarray(x[self.order])
             self.qy = np.ascontiguousarray(y[self.order])
-            self.start, self.index = _build(self.qx, self.qy, self.qx, self.qy, grid.x0, grid.y0,
-                                            grid.radius, grid.ncx, grid.ncy, grid.cell_start,
-                                            self.radius, True)
+            self.start, self.index = scan_cells(self.qx, self.qy, self.qx, self.qy, grid.x0,
+                                                grid.y0, grid.radius, grid.ncx, grid.ncy,
+                                                grid.cell_start, grid.order, self.radius,
+                                                AFTER, True)
             self.tstart, self.tentry = _transpose(self.start, self.index, x.shape[0])
             self.d_fluid = 0.0
             self.vx_ref = None  # indexed by the fluid's cell order: rebuild it too
@@ -144,9 +104,10 @@ class PairLists:
             self.vx_ref, self.vy_ref = vx.copy(), vy.copy()
             sx = np.ascontiguousarray(vx[self.vorder])
             sy = np.ascontiguousarray(vy[self.vorder])
-            self.vstart, self.vindex = _build(self.qx, self.qy, sx, sy, vgrid.x0, vgrid.y0,
-                                              vgrid.radius, vgrid.ncx, vgrid.ncy,
-                                              vgrid.cell_start, self.radius, False)
+            self.vstart, self.vindex = scan_cells(self.qx, self.qy, sx, sy, vgrid.x0,
+                                                  vgrid.y0, vgrid.radius, vgrid.ncx, vgrid.ncy,
+                                                  vgrid.cell_start, vgrid.order, self.radius,
+                                                  ALL, True)
             self.virtual_rebuilds += 1
         return self
 
