@@ -65,6 +65,17 @@ def random_fluid(draw):
     return x, y, u, v, rho, p, m, h_over_dx * DX
 
 
+def random_virtual(rng, x, y, h, n):
+    """n virtual particles around and inside the fluid block (some outside its bounding
+    box) with random velocities, densities and pressures: x, y, u, v, uc, vc, rho, p, m."""
+    vx = rng.uniform(x.min() - 3 * h, x.max() + 3 * h, n)
+    vy = rng.uniform(y.min() - 3 * h, y.max() + 3 * h, n)
+    vu, vv, vuc, vvc = (rng.normal(0, 1, n) for _ in range(4))
+    vrho = RHO0 * (1 + rng.uniform(-0.03, 0.03, n))
+    vp = rng.uniform(0, 2e4, n)
+    return vx, vy, vu, vv, vuc, vvc, vrho, vp, np.full(n, RHO0 * DX * DX)
+
+
 kernels = st.sampled_from([WENDLAND, CUBIC])
 
 
@@ -231,13 +242,7 @@ def test_rates_equal_all_pairs_sums(fluid, kernel_id, alpha, virtual_alpha, nu, 
     every pair: no neighbour missed, none counted twice, each term as documented."""
     x, y, u, v, rho, p, m, h = fluid
     rng = np.random.default_rng(seed)
-    # virtual particles around and inside the fluid block, some outside its bounding box
-    vx = rng.uniform(x.min() - 3 * h, x.max() + 3 * h, n_virtual)
-    vy = rng.uniform(y.min() - 3 * h, y.max() + 3 * h, n_virtual)
-    vu, vv, vuc, vvc = (rng.normal(0, 1, n_virtual) for _ in range(4))
-    vrho = RHO0 * (1 + rng.uniform(-0.03, 0.03, n_virtual))
-    vp = rng.uniform(0, 2e4, n_virtual)
-    vm = np.full(n_virtual, RHO0 * DX * DX)
+    vx, vy, vu, vv, vuc, vvc, vrho, vp, vm = random_virtual(rng, x, y, h, n_virtual)
     hydro = RHO0 * G / C0 ** 2 if hydrostatic else 0.0
     n = x.size
     drho, ax, ay = np.empty(n), np.empty(n), np.empty(n)

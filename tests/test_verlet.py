@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from test_physics import C0, DX, G, RHO0, all_pairs_rates, kernels, random_fluid
+from test_physics import C0, DX, G, RHO0, all_pairs_rates, kernels, random_fluid, random_virtual
 
 from sphbc import solver as solver_module
 from sphbc.api import prepare
@@ -47,12 +47,7 @@ def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, 
     formulas over every pair at the new positions, to round-off."""
     x, y, u, v, rho, p, m, h = fluid
     rng = np.random.default_rng(seed)
-    vx = rng.uniform(x.min() - 3 * h, x.max() + 3 * h, n_virtual)
-    vy = rng.uniform(y.min() - 3 * h, y.max() + 3 * h, n_virtual)
-    vu, vv, vuc, vvc = (rng.normal(0, 1, n_virtual) for _ in range(4))
-    vrho = RHO0 * (1 + rng.uniform(-0.03, 0.03, n_virtual))
-    vp = rng.uniform(0, 2e4, n_virtual)
-    vm = np.full(n_virtual, RHO0 * DX * DX)
+    vx, vy, vu, vv, vuc, vvc, vrho, vp, vm = random_virtual(rng, x, y, h, n_virtual)
     skin = skin_h * h
     pl = PairLists(SUPPORT * h, skin)
     pl.update(x, y, vx, vy)
