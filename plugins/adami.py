@@ -31,6 +31,11 @@ code-to-code reference).
   dam_break_2d.jl, ``viscosity_wall = nothing``) runs this way.  In continuity the wall's
   own velocity v_w = 0 (their section 2.3).
 
+``pressure_offset`` (not in the paper; TrixiParticles' ``AdamiPressureExtrapolation(;
+pressure_offset)``, "to prevent penetration"): a constant added to p_w, in units of
+rho0 g H, so that the wall pushes a fluid particle whose own pressure is <= 0 (a thin
+film, the surge tip); 0 by default, the paper's wall.
+
 Choices the paper leaves open: the layers' count (enough to fill 2h: three at the
 default h = 1.3 dx), the un-weighted kernel sum of eq. 27 as printed (not a volume
 weighted Shepard sum), and the core's negative-pressure policy applying to p_w as to
@@ -93,8 +98,9 @@ def adami_values(sim, px, py, grid=None):
 class AdamiWall:
     """Adami et al. (2012) dummy wall particles (one instance per run)."""
 
-    def __init__(self, slip="no-slip"):
+    def __init__(self, slip="no-slip", pressure_offset=0.0):
         self.slip = slip
+        self.pressure_offset = pressure_offset
 
     @hookimpl
     def sphbc_boundary_setup(self, sim):
@@ -105,9 +111,11 @@ class AdamiWall:
     @hookimpl
     def sphbc_boundary_update(self, sim):
         lat, vs = self.lattice, self.virtual
-        p, u, v, _ = adami_values(sim, lat.x, lat.y)
+        p, u, v, sw = adami_values(sim, lat.x, lat.y)
+        if self.pressure_offset:
+            p = p + np.where(sw > 0.0, self.pressure_offset * sim.rho0 * sim.g * sim.H, 0.0)
         vs.p = p
-        vs.rho = density_above_tension_floor(p, sim.rho0, sim.c0)
+        vs.rho = density_above_tension_floor(p, sim.rho0, sim.c0, sim.gamma)
         vs.u, vs.v = (-u, -v) if self.slip == "no-slip" else (u, v)
 
     @hookimpl
@@ -124,6 +132,10 @@ PARAMS = {
     "slip": Param("no-slip", "no-slip (wall velocity 2 v_w - v~ in the viscous terms, Adami et "
                   "al. 2012 eq. 22) or free-slip (no viscous fluid-wall interaction, as the "
                   "paper and TrixiParticles' dam break)", choices=("no-slip", "free-slip")),
+    "pressure_offset": Param(0.0, "added to the extrapolated wall pressure of every wall particle "
+                             "with fluid in its support, in units of rho0 g H (TrixiParticles' "
+                             "AdamiPressureExtrapolation pressure_offset, against penetration; "
+                             "not in the paper)", low=0.0, high=1.0),
 }
 
 

@@ -103,7 +103,7 @@ class DynamicBoundary:
         if self.clamp:
             rho = np.maximum(rho, sim.rho0)
         vs.rho = np.ascontiguousarray(rho)
-        vs.p = pressure_array(vs.rho, sim.rho0, sim.c0)
+        vs.p = pressure_array(vs.rho, sim.rho0, sim.c0, sim.gamma)
 
 
     @hookimpl
@@ -115,7 +115,7 @@ class DynamicBoundary:
     def sphbc_boundary_restore(self, sim, state):
         self.rate = np.array(state["rate"], dtype=np.float64)
         self.virtual.rho = np.ascontiguousarray(state["rho"], dtype=np.float64)
-        self.virtual.p = pressure_array(self.virtual.rho, sim.rho0, sim.c0)
+        self.virtual.p = pressure_array(self.virtual.rho, sim.rho0, sim.c0, sim.gamma)
 
 
 PARAMS = {

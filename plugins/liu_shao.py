@@ -463,7 +463,7 @@ class LiuShao:
                                SHEPARD)[0]
         if self.hydrostatic:
             p = p + np.where(wsum > 0.0, self.dp_hydro, 0.0)
-            rho = density_array(p, sim.rho0, sim.c0)
+            rho = density_array(p, sim.rho0, sim.c0, sim.gamma)
         rho[wsum <= 0.0] = sim.rho0
         if self.slip == "free-slip":
             un = u * self.vnx + v * self.vny

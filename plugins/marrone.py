@@ -75,7 +75,7 @@ class MarroneGhosts:
         u, v = vals[1:] if same else self._at_nodes(sim, [f.u, f.v], self.velocity_method)[0]
         wet = wsum > 0.0
         vs.p = np.ascontiguousarray(np.where(wet, vals[0] + self.dp_hydro, 0.0))
-        vs.rho = density_above_tension_floor(vs.p, sim.rho0, sim.c0)
+        vs.rho = density_above_tension_floor(vs.p, sim.rho0, sim.c0, sim.gamma)
         vs.m = vs.rho * lat.volume
         if self.slip == "free-slip":
             un = u * lat.nx + v * lat.ny

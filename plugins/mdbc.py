@@ -73,7 +73,7 @@ class ModifiedDBC:
             rho = np.maximum(rho, sim.rho0)
         vs = self.virtual
         vs.rho = np.ascontiguousarray(rho)
-        vs.p = pressure_array(vs.rho, sim.rho0, sim.c0)
+        vs.p = pressure_array(vs.rho, sim.rho0, sim.c0, sim.gamma)
 
     @hookimpl
     def sphbc_boundary_sources(self, sim):

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import geometry
-from .eos import density_array
+from .eos import GAMMA, density_array
 from .errors import ConfigError
 from .params import Param, resolve
 from .particles import ParticleSet
@@ -52,7 +52,7 @@ class Case:
     scheme: str | None = None
     scheme_params: dict = field(default_factory=dict)
 
-    def initial_fluid(self, dx, rho0, c0, g):
+    def initial_fluid(self, dx, rho0, c0, g, gamma=GAMMA):
         xs, ys, tops = [], [], []
         for x0, y0, x1, y1 in self.blocks:
             nx = int(round((x1 - x0) / dx))
@@ -68,7 +68,7 @@ class Case:
             keep = ~geometry.inside_obstacles(x, y, self.obstacles, margin=0.5 * dx * (1 - 1e-6))
             x, y, top = x[keep], y[keep], top[keep]
         p = rho0 * g * (top - y)
-        rho = density_array(p, rho0, c0)
+        rho = density_array(p, rho0, c0, gamma)
         z = np.zeros_like(x)
         return ParticleSet(x, y, z, z.copy(), rho, p, np.full_like(x, rho0 * dx * dx))
 

@@ -18,7 +18,8 @@ Two kinds of plugins take part in a run:
 Where a hook receives ``sim`` it is the :class:`sphbc.solver.Simulation`:
 ``sim.fluid`` (:class:`sphbc.particles.ParticleSet`, arrays may be changed
 in place only where a hook says so), ``sim.walls`` (list of
-:class:`sphbc.geometry.Wall`), ``sim.dx``, ``sim.h``, ``sim.c0``, ``sim.rho0``,
+:class:`sphbc.geometry.Wall`), ``sim.dx``, ``sim.h``, ``sim.c0``, ``sim.gamma`` (the EOS exponent: pass it to
+:mod:`sphbc.eos`), ``sim.rho0``,
 ``sim.g``, ``sim.H``, ``sim.kernel_id``, ``sim.numerics`` (dict), ``sim.t``,
 ``sim.step_count``, ``sim.evaluations`` (rate evaluations so far: two a step, one with
 ``numerics.integrator = leapfrog``),

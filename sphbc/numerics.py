@@ -6,6 +6,8 @@ NUMERICS = {
     "kernel": Param("wendland", "smoothing kernel (support 2h)", choices=("wendland", "cubic")),
     "h_over_dx": Param(1.3, "smoothing length h / dx", low=1.0, high=2.5),
     "c0_factor": Param(20.0, "artificial sound speed c0 / sqrt(g H)", low=0.0, open_low=True),
+    "eos_gamma": Param(7.0, "Tait EOS exponent gamma (7: water, Monaghan 1994; 1: the linear "
+                       "EOS p = c0^2 (rho - rho0), TrixiParticles' dam break)", low=1.0, high=7.0),
     "alpha": Param(0.02, "Monaghan artificial viscosity coefficient", low=0.0, high=2.0),
     "nu": Param(0.0, "laminar kinematic viscosity [m^2/s] (Lo & Shao 2002 form)", low=0.0),
     "delta": Param(0.1, "delta-SPH density diffusion coefficient (0: off)", low=0.0, high=1.0),

@@ -59,8 +59,9 @@ class Simulation:
         self.support = SUPPORT * self.h
         self.kernel_id = KERNELS[self.numerics["kernel"]]
         self.c0 = self.numerics["c0_factor"] * math.sqrt(self.g * self.H)
+        self.gamma = float(self.numerics["eos_gamma"])  # EOS exponent (sphbc.eos)
         self.v_ref = math.sqrt(self.g * self.H)
-        self.fluid = case.initial_fluid(self.dx, self.rho0, self.c0, self.g)
+        self.fluid = case.initial_fluid(self.dx, self.rho0, self.c0, self.g, self.gamma)
         self.t = 0.0
         self.stage_time = 0.0
         self.step_count = 0
@@ -149,7 +150,7 @@ class Simulation:
 
     def _set_pressure(self):
         f = self.fluid
-        f.p = pressure_array(f.rho, self.rho0, self.c0)
+        f.p = pressure_array(f.rho, self.rho0, self.c0, self.gamma)
         if self.numerics["negative_pressure"] == "clip":
             np.maximum(f.p, 0.0, out=f.p)
 
