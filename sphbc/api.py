@@ -81,6 +81,29 @@ def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes
     return sim, recorder
 
 
+DEFAULT_PERTURB = 0.05  # ensemble members' initial displacement, in dx (studies/RESULTS.md)
+
+
+def perturb_member(sim, member, perturb, seed):
+    """Ensemble member ``member`` of a run: every fluid particle's initial position moved by
+    a displacement drawn uniformly in [-perturb, perturb] dx in x and in y, from a generator
+    seeded by (seed, member); member 0 is left unperturbed.  Density and pressure stay
+    those of the lattice (the displacement is far below dx).  Recorded in ``sim.ensemble``
+    (the output's attributes and the resume hash)."""
+    import numpy as np
+    for name, value, low, high in (("member", member, 0, 10 ** 6), ("seed", seed, 0, 2 ** 63 - 1)):
+        if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
+            raise ConfigError(f"{name} = {value!r}: must be an integer in [{low}, {high}]")
+    if not (isinstance(perturb, (int, float)) and 0.0 <= perturb <= 0.25):
+        raise ConfigError(f"perturb = {perturb!r}: must be in [0, 0.25] (dx)")
+    if member > 0 and perturb > 0:
+        rng = np.random.default_rng([seed, member])
+        d = rng.uniform(-perturb, perturb, size=(2, sim.fluid.n)) * sim.dx
+        sim.fluid.x += d[0]
+        sim.fluid.y += d[1]
+    sim.ensemble = {"member": member, "seed": seed, "perturb_dx": float(perturb)}
+
+
 def _check_resolution(resolution):
     if not isinstance(resolution, int) or isinstance(resolution, bool) or not 4 <= resolution <= 1000:
         raise ConfigError(f"resolution = {resolution!r}: must be an integer H/dx in [4, 1000]")
@@ -126,6 +149,8 @@ def output_attrs(sim):
         "history": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()) + " sphbc run",
         **case_attrs(sim.case),
     }
+    for k, v in (getattr(sim, "ensemble", None) or {}).items():
+        attrs[k] = v
     for k, v in extra.items():
         attrs.setdefault(k, v if isinstance(v, (str, int, float)) else json.dumps(v))
     return attrs
@@ -152,6 +177,9 @@ def execute(config):
     sim, recorder = prepare(config.get("case", "dambreak"), config.get("scheme"),
                             config.get("resolution"), config.get("settings"),
                             config.get("probes"), config.get("observers", ()))
+    if config.get("member") is not None:
+        perturb_member(sim, config["member"], config.get("perturb", DEFAULT_PERTURB),
+                       config.get("seed", 0))
     t_end = sim.case.t_end if config.get("t_end") is None else config.get("t_end")
     dt_out = config.get("dt_out", 0.01)
     if not t_end > 0:

@@ -1,4 +1,4 @@
-"""Command line: sphbc schemes | run | compare | bench | plot | export (``sphbc --help``).
+"""Command line: sphbc schemes | run | compare | sweep | bench | plot | export (``sphbc --help``).
 
 Errors a user can cause (bad values, unknown names, broken plugins) print one line
 ``sphbc: error: ...`` and exit with status 2; no traceback.
@@ -86,35 +86,59 @@ def cmd_compare(args):
     probes = dict(_probe(p) for p in args.probe)
     schemes = args.schemes.split(",") if args.schemes else sorted(load_schemes())
     out = args.out or f"compare-{case_label(args.case)}"
-    # default: one process per scheme, the cores shared out as threads (at least one each;
-    # the output does not depend on the thread count, and processes scale better than
-    # threads); in this process only if a scheme was registered from Python (spawned
-    # workers cannot see it)
     catalogue = load_schemes()
     unknown = [s for s in schemes if s not in catalogue]
     if unknown:
         raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
                          + ", ".join(sorted(catalogue)))
-    runtime = any(getattr(catalogue.get(s), "provider", "") == "<runtime>" for s in schemes)
-    workers = (1 if runtime else len(schemes)) if args.workers is None else args.workers
-    if workers < 1:
-        raise SphbcError(f"--workers = {workers}: must be >= 1")
-    threads = args.threads or (max(1, (os.cpu_count() or 1) // workers) if workers > 1
-                               else None)
+    # serial in this process unless --workers (a local dask cluster) or --scheduler
+    if args.workers is not None and args.workers < 1:
+        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
+    if args.workers is not None and args.scheduler:
+        raise SphbcError("--workers and --scheduler: give one (a local cluster, or an "
+                         "existing scheduler's address)")
     from .study import StudyInterrupted
     try:
-        path, rows = compare(args.case, schemes, out, workers=workers,
+        path, rows = compare(args.case, schemes, out, workers=args.workers,
+                             scheduler=args.scheduler, ensemble=args.ensemble,
+                             perturb=args.perturb, seed=args.seed,
                              resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
-                             settings=settings, probes=probes, threads=threads,
+                             settings=settings, probes=probes, threads=args.threads,
                              resume=args.resume)
     except StudyInterrupted as stop:
         print(f"sphbc: study interrupted during {stop.scheme}; its file and the runs that "
               f"finished are in {out}/ (no study.nc)", file=sys.stderr)
         return 128 + stop.signum
     for r in rows:
-        print(f"{r['scheme']}: {r['status']}; {r['steps']} steps, wall {r['wall_time_s']:.1f} s")
-    print(f"wrote {path}, {out}/metrics.csv, {out}/metrics.md")
+        name = r["scheme"] if "member" not in r else f"{r['scheme']} member {r['member']}"
+        print(f"{name}: {r['status']}; {r['steps']} steps, wall {r['wall_time_s']:.1f} s")
+    extra = ", members.csv, overlap.md" if args.ensemble > 1 else ""
+    print(f"wrote {path}, {out}/metrics.csv, {out}/metrics.md{extra}")
     return 0  # a diverged or refused run is a result of the study, listed above
+
+
+def cmd_sweep(args):
+    from .fanout import Interrupted
+    from .sweep import run_sweep
+    if not os.path.exists(args.file):
+        raise SphbcError(f"sweep file {args.file!r} does not exist")
+    if args.workers is not None and args.workers < 1:
+        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
+    if args.workers is not None and args.scheduler:
+        raise SphbcError("--workers and --scheduler: give one")
+    try:
+        rows, path = run_sweep(args.file, args.out, workers=args.workers,
+                               scheduler=args.scheduler, threads=args.threads,
+                               resume=args.resume)
+    except Interrupted as stop:
+        print(f"sphbc: sweep interrupted during {stop.label}; the finished points' files "
+              "are kept (sphbc sweep ... --resume continues)", file=sys.stderr)
+        return 128 + stop.signum
+    bad = [r for r in rows if r.get("status") != "completed"]
+    print(f"{len(rows)} points, {len(rows) - len(bad)} completed"
+          + "".join(f"\n  {r.get('file', '')}: {r['status']}" for r in bad))
+    print(f"wrote {path}, {path.parent}/sweep.csv, {path.parent}/sweep.md")
+    return 0
 
 
 def cmd_plot(args):
@@ -134,6 +158,16 @@ def cmd_export(args):
 
 CASE_HELP = "case name (" + ", ".join(CASES) + ") or a .toml case file"
 RESOLUTION_HELP = "H/dx (default: the case file's, else 40)"
+
+
+def fan_out_arguments(parser):
+    """--workers / --scheduler / --threads of a command that runs many runs."""
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="run on a local dask cluster of N worker processes (default: "
+                        "one after the other in this process)")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="run on an existing dask scheduler, e.g. tcp://host:8786 "
+                        "(docs/cluster.md)")
 
 
 def build_parser():
@@ -171,13 +205,28 @@ def build_parser():
     cmp_.add_argument("--out", default=None, help="output folder (default compare-<case>)")
     cmp_.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y")
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    cmp_.add_argument("--threads", type=int, default=None, help="numba threads per run")
+    cmp_.add_argument("--threads", type=int, default=None,
+                      help="numba threads per run (default: all cores serially, 1 per worker)")
     cmp_.add_argument("--resume", action="store_true",
                       help="keep the runs in --out that finished with the same configuration, "
                       "resume the cut-off ones, run the missing ones")
-    cmp_.add_argument("--workers", type=int, default=None,
-                      help="runs in parallel processes (default: one per scheme, the cores "
-                      "shared out as their threads)")
+    fan_out_arguments(cmp_)
+    cmp_.add_argument("--ensemble", type=int, default=1, metavar="M",
+                      help="M members per scheme, initial positions perturbed (member 0 "
+                      "unperturbed; files <case>-<scheme>-m<k>.nc)")
+    cmp_.add_argument("--perturb", type=float, default=None, metavar="A",
+                      help="members' random initial displacement, in dx (default 0.05)")
+    cmp_.add_argument("--seed", type=int, default=0, help="random seed of the members")
+    sweep = sub.add_parser("sweep", help="runs over a grid of schemes, resolutions, members "
+                           "and parameters (docs/sweeps.md)")
+    sweep.add_argument("file", help="the sweep's TOML file")
+    sweep.add_argument("--out", default=None, help="output folder (default sweep-<file stem>)")
+    fan_out_arguments(sweep)
+    sweep.add_argument("--threads", type=int, default=None,
+                       help="numba threads per run (default: all cores serially, 1 per worker)")
+    sweep.add_argument("--resume", action="store_true",
+                       help="keep the points that finished with the same configuration, "
+                       "resume the cut-off ones, run the missing ones")
     plot = sub.add_parser("plot", help="figures of a run or study netCDF file")
     plot.add_argument("file")
     plot.add_argument("--out", default=None, help="folder (default: beside the file)")
@@ -200,6 +249,8 @@ def main(argv=None):
             return cmd_schemes(args)
         if args.command == "compare":
             return cmd_compare(args)
+        if args.command == "sweep":
+            return cmd_sweep(args)
         if args.command == "bench":
             from .bench import main as bench_main
             return bench_main(args)

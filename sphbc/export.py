@@ -8,7 +8,8 @@ the snapshots with their simulated times, so ParaView opens the series with a ti
 slider (meshio writes no .pvd; it is a small XML file written here).
 
 A run file gives ``DIR/<stem>.pvd`` and ``DIR/<stem>_<k>.vtu``; a study file (with a
-``scheme`` dimension) one such series per scheme in ``DIR/<scheme>/``.  Snapshots a
+``scheme`` dimension) one such series per scheme in ``DIR/<scheme>/``; an ensemble study
+one per scheme and member in ``DIR/<scheme>/m<k>/``.  Snapshots a
 scheme did not reach (a diverged run in a study: all NaN) are left out of its series.
 """
 import os
@@ -36,6 +37,10 @@ def export_vtk(nc_path, out_dir):
         if missing:
             raise SphbcError(f"file {str(nc_path)!r} has no particle snapshots (missing "
                              + ", ".join(missing) + ")")
+        if "member" in ds["x"].dims:  # an ensemble study: a series per scheme and member
+            return [write_series(ds.sel(scheme=s, member=k), Path(out_dir) / str(s) / f"m{k}",
+                                 f"{s}-m{k}")
+                    for s in ds["scheme"].values for k in ds["member"].values]
         if "scheme" in ds["x"].dims:
             return [write_series(ds.sel(scheme=s), Path(out_dir) / str(s), str(s))
                     for s in ds["scheme"].values]

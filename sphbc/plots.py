@@ -14,6 +14,7 @@ open and a notebook shows the returned Figure once.
 """
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +30,10 @@ SECOND_EXPERIMENT = {"P1": ("lobovsky2014_H300_sensor4.csv", "Lobovsky et al. 20
 
 
 def _runs(ds):
-    """[(scheme, single-run view)] for a run or a study dataset."""
+    """[(scheme, single-run view)] for a run or a study dataset; of an ensemble study,
+    member 0 (the unperturbed run)."""
+    if "member" in ds.dims:
+        ds = ds.sel(member=0)
     if "scheme" in ds.dims:
         return [(str(s), ds.sel(scheme=s)) for s in ds["scheme"].values]
     if "scheme" in ds.coords:  # one scheme selected from a study
@@ -62,7 +66,8 @@ def _finish(fig, path):
 
 
 def probe_figure(ds, path=None):
-    """p* against t* at every probe, one line per scheme, over the reference series."""
+    """p* against t* at every probe, one line per scheme, over the reference series; of
+    an ensemble study, member 0's line and the band [min, max] over the members."""
     g, H, rho0 = float(ds.attrs["g"]), float(ds.attrs["H"]), float(ds.attrs["rho0"])
     probes = [str(p) for p in ds["probe"].values]
     fig = Figure(figsize=(9, 2.6 * len(probes)))
@@ -71,7 +76,15 @@ def probe_figure(ds, path=None):
     for ax, probe in zip(axes[:, 0], probes):
         for name, run in _runs(ds):
             line, = ax.plot(tstar, run["probe_p"].sel(probe=probe).values / (rho0 * g * H),
-                            lw=0.7, label=name)
+                            lw=0.7, label=name if "member" not in ds.dims else
+                            f"{name} (member 0; band: {ds.sizes['member']} members)")
+            if "member" in ds.dims:
+                members = ds["probe_p"].sel(probe=probe, scheme=name).values / (rho0 * g * H)
+                with np.errstate(all="ignore"), warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN after a stop
+                    ax.fill_between(tstar, np.nanmin(members, axis=0),
+                                    np.nanmax(members, axis=0), color=line.get_color(),
+                                    alpha=0.25, lw=0)
             own = run["probe_p_scheme"].sel(probe=probe).values if "probe_p_scheme" in run \
                 else None
             if own is not None and np.isfinite(own).any():  # the scheme's own, same colour

@@ -116,13 +116,17 @@ def run(case, scheme=None, resolution=None, t_end=None, dt_out=0.01, probes=None
 
 
 def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes=None,
-            settings=None, threads=None, workers=1, out=None, progress=True):
+            settings=None, threads=None, workers=None, out=None, progress=True, scheduler=None,
+            ensemble=1, perturb=None, seed=0):
     """Run several schemes on one case; return ``(study, metrics)``.
 
     ``study`` is the combined ``xarray.Dataset`` (a ``scheme`` dimension), ``metrics`` a
     pandas DataFrame indexed by scheme (the ``metrics.csv`` of ``sphbc compare``).
     ``schemes`` a list or comma-separated names (None: every registered one); ``out`` the
-    study folder (None: a temporary one); ``workers`` > 1 runs schemes in parallel processes.
+    study folder (None: a temporary one); ``workers`` N runs them on a local dask cluster of
+    N processes, ``scheduler`` on an existing one (``threads``: each run's numba threads);
+    ``ensemble`` M runs M members per scheme (``perturb`` dx, ``seed``: ``sphbc compare
+    --ensemble``), ``metrics`` then has a row per scheme and member.
     """
     import numba
     import pandas as pd
@@ -142,17 +146,23 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
     if unknown:
         raise ConfigError(f"schemes: {unknown[0]!r} is not a scheme; registered: "
                           + ", ".join(sorted(known)))
-    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
-        raise ConfigError(f"workers = {workers!r}: must be an integer >= 1")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(
+            workers, numbers.Integral) or workers < 1):
+        raise ConfigError(f"workers = {workers!r}: must be None or an integer >= 1")
     out_dir = os.fspath(out) if out is not None else str(_temp_dir() / "compare")
-    bar = Progress(enabled=True) if progress and workers == 1 else None
+    serial = workers is None and scheduler is None
+    bar = Progress(enabled=True) if progress and serial else None
     threads_before = numba.get_num_threads()
     try:
         study_path, rows = study_compare(config.pop("case"), list(schemes), out_dir,
-                                         workers=int(workers), progress=bar,
+                                         workers=None if workers is None else int(workers),
+                                         scheduler=scheduler, ensemble=ensemble,
+                                         perturb=perturb, seed=seed, progress=bar,
+                                         runs_bar=progress,
                                          **{k: v for k, v in config.items() if k != "scheme"})
     finally:
         if bar is not None:
             bar.close()
         numba.set_num_threads(threads_before)
-    return xr.open_dataset(study_path), pd.DataFrame(rows).set_index("scheme")
+    index = ["scheme", "member"] if ensemble > 1 else "scheme"
+    return xr.open_dataset(study_path), pd.DataFrame(rows).set_index(index)

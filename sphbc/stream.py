@@ -127,7 +127,7 @@ def config_hash(sim, recorder, dt_out):
               "provider": getattr(getattr(sim, "scheme_info", None), "provider", None),
               "numerics": sim.numerics, "resolution": sim.resolution, "dt_out": float(dt_out),
               "probes": [recorder.probe_names, recorder.px.tolist(), recorder.py.tolist()],
-              "sources": sources_hash()}
+              "sources": sources_hash(), "ensemble": getattr(sim, "ensemble", None)}
     text = json.dumps(config, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 

@@ -9,9 +9,7 @@ along ``scheme``.
 """
 import csv
 import math
-import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -32,58 +30,51 @@ class StudyInterrupted(Exception):
         self.scheme, self.signum = scheme, signum
 
 
-def _run(config):
-    """Run one scheme: (path, None, signal number or None), or (None, reason, None) when
-    the scheme refuses the case with a one-line SphbcError, so that the other schemes
-    still run.  The signal number is set when a signal stopped the run."""
-    from .api import execute
-    from .errors import SphbcError
-    try:
-        sim, path = execute(config)
-    except SphbcError as exc:
-        return None, str(exc), None
-    if sim is None:  # resume: the run had finished (completed or diverged), kept as it is
-        return path, None, None
-    stopped = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
-    return path, None, stopped
+def run_schemes(case, schemes, out_dir, workers=None, scheduler=None, threads=None,
+                ensemble=1, perturb=None, seed=0, runs_bar=True, **config):
+    """Run every scheme on the case (``ensemble`` members each); return ({label: path},
+    {label: reason}) with label the scheme, or (scheme, member) when ``ensemble`` > 1.
 
-
-def run_schemes(case, schemes, out_dir, workers=1, **config):
-    """Run every scheme on the case; return ({scheme: path}, {scheme: refusal}).
-
-    ``workers`` > 1 runs them in spawned worker processes (fresh interpreters: a fork of a
-    process whose numba parallel code has started GNU OpenMP aborts, as a study that
-    tabulates one resolution before running the next did).  Spawned workers find the
-    schemes through their entry points; one registered in-process with
-    :func:`sphbc.register_scheme` is seen there only if registering it is part of
-    importing the main module.
+    The runs fan out through :func:`sphbc.fanout.fan_out` (``workers``: a local dask
+    cluster of that many processes; ``scheduler``: an existing one; neither: serially
+    here with ``threads`` numba threads).  A reason is the one-line refusal, or
+    ``failed: ...`` for a run that raised or whose worker died.  Workers find the schemes
+    through their entry points: one registered with :func:`sphbc.register_scheme` is seen
+    there only if registering it is part of importing the main module.
     """
+    from .api import DEFAULT_PERTURB
     from .cases import case_label
+    from .errors import ConfigError
+    from .fanout import Interrupted, fan_out
+    if not isinstance(ensemble, int) or isinstance(ensemble, bool) or not 1 <= ensemble <= 1000:
+        raise ConfigError(f"--ensemble = {ensemble!r}: must be an integer in [1, 1000]")
     os.makedirs(out_dir, exist_ok=True)
     label = case_label(case)
-    configs = [dict(config, case=case, scheme=s, out=str(Path(out_dir) / f"{label}-{s}.nc"))
-               for s in schemes]
-    results = {}
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers,
-                                 mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(_run, c): s for c, s in zip(configs, schemes)}
-            for done in as_completed(futures):
-                results[futures[done]] = done.result()
-                if results[futures[done]][2]:  # a signal: start nothing more
-                    for f in futures:
-                        f.cancel()
-    else:
-        for c, s in zip(configs, schemes):
-            results[s] = _run(c)
-            if results[s][2]:
-                break
-    stopped = next(((s, r[2]) for s, r in results.items() if r[2]), None)
-    if stopped:
-        raise StudyInterrupted(*stopped)
-    paths = {s: results[s][0] for s in schemes if results[s][0]}
-    refused = {s: results[s][1] for s in schemes if not results[s][0]}
+    labels, configs = [], []
+    for s in schemes:
+        if ensemble == 1:
+            labels.append(s)
+            configs.append(dict(config, case=case, scheme=s,
+                                out=str(Path(out_dir) / f"{label}-{s}.nc")))
+            continue
+        for k in range(ensemble):
+            labels.append((s, k))
+            configs.append(dict(config, case=case, scheme=s, member=k, seed=seed,
+                                perturb=DEFAULT_PERTURB if perturb is None else perturb,
+                                out=str(Path(out_dir) / f"{label}-{s}-m{k}.nc")))
+    try:
+        outcomes = fan_out(configs, labels, workers=workers, scheduler=scheduler,
+                           threads=threads, progress=runs_bar)
+    except Interrupted as stop:
+        name = stop.label[0] if isinstance(stop.label, tuple) else stop.label
+        raise StudyInterrupted(name, stop.signum) from None
+    paths = {o.label: o.path for o in outcomes if o.path}
+    refused = {o.label: o.refused or f"failed: {o.failed}" for o in outcomes if not o.path}
     return paths, refused
+
+
+def _scheme_member(label):
+    return label if isinstance(label, tuple) else (label, None)
 
 
 def combine(paths):
@@ -94,9 +85,34 @@ def combine(paths):
 
 
 def _combine_datasets(datasets):
+    """Runs {scheme: ds} along ``scheme``; ensemble runs {(scheme, member): ds} along
+    ``member`` within each scheme, then along ``scheme`` (NaN where a member is missing)."""
+    if not any(isinstance(label, tuple) for label in datasets):
+        return _concat(datasets, "scheme")
+    first = next(iter(datasets.values())).attrs
+    ensemble_attrs = {k: first[k] for k in ("seed", "perturb_dx") if k in first}
+    by_scheme = {}
+    for (scheme, member), ds in datasets.items():
+        by_scheme.setdefault(scheme, {})[member] = ds
+    for members in by_scheme.values():
+        for ds in members.values():
+            for k in ENSEMBLE_ATTRS:
+                ds.attrs.pop(k, None)
+    study = _concat({s: _concat(m, "member") for s, m in by_scheme.items()}, "scheme")
+    study.attrs.update(ensemble=len(study["member"]), **ensemble_attrs)
+    return study
+
+
+ENSEMBLE_ATTRS = ("member", "seed", "perturb_dx")
+
+
+def _concat(datasets, dim):
+    """Concatenate {name: ds} along a new dimension ``dim``; the per-run attributes become
+    variables along it."""
     runs = list(datasets.values())
     names = list(datasets)
-    per_run = {k: [ds.attrs.get(k, "") for ds in runs] for k in PER_RUN_ATTRS}
+    per_run = {k: [ds.attrs.get(k, "") for ds in runs] for k in PER_RUN_ATTRS
+               if any(k in ds.attrs for ds in runs)}
     for ds in runs:
         for k in PER_RUN_ATTRS:
             ds.attrs.pop(k, None)
@@ -107,13 +123,15 @@ def _combine_datasets(datasets):
         for ds in runs:
             if var not in ds:
                 ds[var] = xr.full_like(template, np.nan)
-    study = xr.concat(runs, dim="scheme", data_vars="all", coords="minimal", join="outer",
+    study = xr.concat(runs, dim=dim, data_vars="all", coords="minimal", join="outer",
                       compat="override", combine_attrs="drop_conflicts")
-    study = study.assign_coords(scheme=("scheme", np.array(names, dtype=object)))
+    study = study.assign_coords({dim: (dim, np.array(names, dtype=object if dim == "scheme"
+                                                      else np.int64))})
     for k, values in per_run.items():
-        study[k] = ("scheme", np.array(values, dtype=object if isinstance(values[0], str)
-                                       else None))
-    study.attrs["schemes"] = ",".join(names)
+        study[k] = (dim, np.array(values, dtype=object if isinstance(values[0], str)
+                                  else None))
+    if dim == "scheme":
+        study.attrs["schemes"] = ",".join(names)
     return study
 
 
@@ -135,7 +153,7 @@ def write_study(paths, study_path):
         small = {s: ds.drop_vars([k for k in fields if k in ds]) for s, ds in runs.items()}
         study = _combine_datasets({s: ds.load() for s, ds in small.items()})
         study.to_netcdf(study_path, engine="netcdf4")
-        _copy_fields(study_path, runs, fields, study["time"].values, study.sizes["particle"])
+        _copy_fields(study_path, runs, fields, study)
     finally:
         for ds in runs.values():
             ds.close()
@@ -143,22 +161,31 @@ def write_study(paths, study_path):
     return study_path
 
 
-def _copy_fields(study_path, runs, fields, times, n_particle):
-    """The particle fields of each run into the study file, one snapshot at a time."""
+def _copy_fields(study_path, runs, fields, study):
+    """The particle fields of each run into the study file, one snapshot at a time
+    (dimensions scheme[, member], time, particle)."""
     import netCDF4
+    times = study["time"].values
+    schemes = list(study["scheme"].values)
+    members = list(study["member"].values) if "member" in study.dims else None
+    lead = ("scheme", "member") if members is not None else ("scheme",)
     with netCDF4.Dataset(study_path, "a") as nc:
         for name in fields:
-            var = nc.createVariable(name, "f4", ("scheme", "time", "particle"), zlib=True,
+            var = nc.createVariable(name, "f4", lead + ("time", "particle"), zlib=True,
                                     complevel=1, fill_value=np.float32(np.nan),
-                                    chunksizes=(1, 1, max(n_particle, 1)))
+                                    chunksizes=(1,) * len(lead)
+                                    + (1, max(study.sizes["particle"], 1)))
             template = next(ds[name] for ds in runs.values() if name in ds)
             var.setncatts({k: v for k, v in template.attrs.items() if k != "_FillValue"})
-            for j, ds in enumerate(runs.values()):
+            for label, ds in runs.items():
                 if name not in ds:
                     continue
+                scheme, member = _scheme_member(label)
+                at = (schemes.index(scheme),) if members is None else (
+                    schemes.index(scheme), members.index(member))
                 where = np.searchsorted(times, ds["time"].values)
                 for k, t_index in enumerate(where):
-                    var[j, t_index, :] = ds[name][k].values.astype(np.float32)
+                    var[at + (t_index, slice(None))] = ds[name][k].values.astype(np.float32)
 
 
 def run_metrics(ds):
@@ -219,10 +246,10 @@ def _p1_metrics(ds, var, prefix):
     return row
 
 
-def write_table(rows, out_dir):
-    """metrics.csv (one row per scheme) and a markdown copy metrics.md."""
+def write_table(rows, out_dir, name="metrics"):
+    """``name``.csv (one row per run, or per scheme) and a markdown copy ``name``.md."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
-    with open(Path(out_dir) / "metrics.csv", "w", newline="") as fh:
+    with open(Path(out_dir) / f"{name}.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, keys)
         w.writeheader()
         w.writerows(rows)
@@ -231,28 +258,51 @@ def write_table(rows, out_dir):
         return f"{v:.4g}" if isinstance(v, float) else str(v)
     lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     lines += ["| " + " | ".join(fmt(r.get(k, "")) for k in keys) + " |" for r in rows]
-    (Path(out_dir) / "metrics.md").write_text("\n".join(lines) + "\n")
+    (Path(out_dir) / f"{name}.md").write_text("\n".join(lines) + "\n")
 
 
 def summarise(paths, refused, out_dir, times=None):
-    """Write ``study.nc``, the metrics table and the figures of finished runs
-    {scheme: path} (and refusals {scheme: reason}); return (study path, rows, figures)."""
+    """Write ``study.nc``, the metrics table and the figures of finished runs {label:
+    path} (and refusals {label: reason}); return (study path, rows, figures).
+
+    Labels are schemes, or (scheme, member) for an ensemble: then ``members.csv`` has one
+    row per member, ``metrics.csv`` each metric's mean, std, min and max over a scheme's
+    completed members (:mod:`sphbc.ensemble`) and ``overlap.md`` whether two schemes'
+    ranges overlap."""
     from .plots import plot_file
+    from .stream import open_run
     study_path = Path(out_dir) / "study.nc"
     write_study(paths, study_path)
-    from .stream import open_run
-    rows = [run_metrics(open_run(p)) for p in paths.values()]
-    rows += [{"scheme": s, "status": f"refused: {r}", "steps": 0, "wall_time_s": 0.0}
-             for s, r in refused.items()]
-    write_table(rows, out_dir)
+    rows = []
+    for label, path in list(paths.items()) + list(refused.items()):
+        scheme, member = _scheme_member(label)
+        head = {"scheme": scheme} if member is None else {"scheme": scheme, "member": member}
+        if label in paths:
+            rows.append({**head, **run_metrics(open_run(path))})
+        else:
+            reason = refused[label]
+            rows.append({**head, "status": reason if reason.startswith("failed:")
+                         else f"refused: {reason}", "steps": 0, "wall_time_s": 0.0})
+    if any(isinstance(label, tuple) for label in paths):
+        from .ensemble import overlap_markdown, statistics
+        write_table(rows, out_dir, "members")
+        stats = statistics(rows)
+        write_table(stats, out_dir)
+        (Path(out_dir) / "overlap.md").write_text(
+            "Do two schemes' ranges [min, max] over their completed members overlap?\n\n"
+            + overlap_markdown(stats))
+    else:
+        write_table(rows, out_dir)
     return study_path, rows, plot_file(study_path, out_dir, times)
 
 
-def compare(case, schemes, out_dir, workers=1, **config):
+def compare(case, schemes, out_dir, workers=None, **config):
     """Run, combine and tabulate; return (study dataset path, metrics rows).
 
     A scheme that refuses the case (e.g. mirror at an obstacle's sharp edge) gets a
-    metrics row with status ``refused: <reason>`` and is left out of ``study.nc``.
+    metrics row with status ``refused: <reason>`` and is left out of ``study.nc``;
+    ``config`` takes :func:`run_schemes`' keywords (``scheduler``, ``threads``,
+    ``ensemble``, ``perturb``, ``seed``) and the run config's.
     """
     from .errors import ConfigError
     paths, refused = run_schemes(case, schemes, out_dir, workers, **config)

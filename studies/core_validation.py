@@ -4,27 +4,20 @@
     python studies/core_validation.py dambreak    [--resolution 40] [--schemes a,b,c]
     python studies/core_validation.py surge       [--resolution 40]
 
-Each command runs every scheme (two processes, one numba thread each), writes
+Each command runs every scheme (a local dask cluster of two processes, one numba thread
+each), writes
 the netCDF files to studies/out/ and prints a markdown table (also appended to
 studies/out/<command>-<resolution>.md).  Metrics follow ../shared/PHYSICS.md
 (copied definitions in sphbc/metrics.py); references through sphbc.metrics.reference_path.
 """
 import argparse
 import math
-import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "out"
 SCHEMES = ("liu-shao", "mirror", "monaghan")
-
-
-def _run(config):
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-    from sphbc.api import run_case
-    return run_case(config)
 
 
 REUSE = False  # --reuse: tabulate existing output files instead of running
@@ -36,8 +29,13 @@ def run_all(configs, workers=2):
         if missing:
             sys.exit(f"--reuse: missing {missing[0]}")
         return [c["out"] for c in configs]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_run, configs))
+    from sphbc.fanout import fan_out  # a local dask cluster, one numba thread per run
+    outcomes = fan_out(configs, [Path(c["out"]).name for c in configs],
+                       workers=workers if workers > 1 else None, threads=1)
+    failed = [o for o in outcomes if not o.path]
+    if failed:
+        sys.exit(f"{failed[0].label}: {failed[0].refused or failed[0].failed}")
+    return [o.path for o in outcomes]
 
 
 def hydrostatic(args):

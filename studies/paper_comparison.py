@@ -40,6 +40,8 @@ MONAGHAN_VARIANTS = [
     ("p1, p2 = 4, 2", {"scheme.p1": 4.0, "scheme.p2": 2.0}),
     ("spacing dx/8", {"scheme.spacing_over_dx": 0.125}),
 ]
+TRIXI_NUMERICS = {"scheme.slip": "free-slip", "h_over_dx": 2.0, "alpha": 0.01, "eos_gamma": 1.0,
+                  "delta_hydrostatic": False}
 # the options study: one change at a time from the defaults, per scheme: (label, settings)
 OPTIONS = {"liu-shao": [
     ("default", {}),
@@ -63,7 +65,18 @@ OPTIONS = {"liu-shao": [
     # a dissipative wall (scheme option, Monaghan & Kajtar 2009): the r^-12 wall returns a
     # particle elastically, the wall viscosity brakes its approach along the normal
     ("wall viscosity 0.4", {"scheme.wall_alpha": 0.4}),
-    ("wall viscosity 1", {"scheme.wall_alpha": 1.0})]}
+    ("wall viscosity 1", {"scheme.wall_alpha": 1.0})],
+    # adami: TrixiParticles' pressure offset against penetration, and TrixiParticles' WCSPH
+    # numerics (validation run's meta block: free slip, h = 2 dx, alpha 0.01, linear EOS,
+    # Molteni-Colagrossi diffusion without the hydrostatic correction), the code-to-code check
+    "adami": [
+    ("default", {}),
+    ("pressure offset 0.02", {"scheme.pressure_offset": 0.02}),
+    ("pressure offset 0.1", {"scheme.pressure_offset": 0.1}),
+    ("TrixiParticles numerics", TRIXI_NUMERICS),
+    ("TrixiParticles numerics, offset 0.02", {**TRIXI_NUMERICS, "scheme.pressure_offset": 0.02}),
+    ("TrixiParticles numerics, offset 0.1", {**TRIXI_NUMERICS, "scheme.pressure_offset": 0.1}),
+]}
 
 
 WORKERS = 2
@@ -76,7 +89,8 @@ def _runs(case, schemes, out_dir, reuse, **config):
     existing = {s: str(out_dir / f"{case_label(case)}-{s}.nc") for s in schemes}
     done = {s: p for s, p in existing.items() if reuse and Path(p).exists()}
     todo = [s for s in schemes if s not in done]
-    paths, refused = run_schemes(case, todo, out_dir, workers=WORKERS, threads=1, **config) \
+    paths, refused = run_schemes(case, todo, out_dir, workers=WORKERS if WORKERS > 1 else None,
+                                 threads=1, **config) \
         if todo else ({}, {})
     paths.update(done)
     return {s: paths[s] for s in schemes if s in paths}, refused
@@ -106,11 +120,13 @@ def _write_table(name, lines, refused):
 
 
 def _run_configs(configs):
-    """Run ``sphbc.study._run`` configs in WORKERS processes (each writes its own file)."""
-    from concurrent.futures import ProcessPoolExecutor
-    from sphbc.study import _run
-    with ProcessPoolExecutor(max_workers=WORKERS) as pool:
-        list(pool.map(_run, configs))
+    """Run configs on a local dask cluster of WORKERS processes, one numba thread each
+    (``sphbc.fanout``; each run writes its own file); stop on a run that failed."""
+    from sphbc.fanout import fan_out
+    for outcome in fan_out(configs, [Path(c["out"]).name for c in configs],
+                           workers=WORKERS if WORKERS > 1 else None, threads=1):
+        if not outcome.path:
+            sys.exit(f"{outcome.label}: {outcome.refused or outcome.failed}")
 
 
 def _reference(name):
@@ -493,7 +509,8 @@ def main(argv=None):
                                           "resolution", "options", "wall", "sensors",
                                           "sampling"))
     parser.add_argument("--resolution", type=int, default=40)
-    parser.add_argument("--workers", type=int, default=2, help="runs in parallel processes")
+    parser.add_argument("--workers", type=int, default=2,
+                        help="runs on a local dask cluster of this many processes (1: serially)")
     parser.add_argument("--resolutions", default="20,40,80",
                         help="resolution study: the H/dx values")
     parser.add_argument("--scheme", default="liu-shao", choices=sorted(OPTIONS),

@@ -120,10 +120,10 @@ def test_cli_run_with_it(installed, tmp_path, capsys):
 
 
 def test_cli_compare_takes_it_in(installed, tmp_path, capsys):
-    # --workers 1: the fixture's entry point is patched into this process only, which
-    # spawned worker processes would not see
+    # serial (no --workers): the fixture's entry point is patched into this process only,
+    # which spawned worker processes would not see
     rc = cli.main(["compare", "hydrostatic", "--schemes", "kajtar,mirror", "--resolution", "8",
-                   "--t-end", "0.02", "--out", str(tmp_path / "c"), "--workers", "1"])
+                   "--t-end", "0.02", "--out", str(tmp_path / "c")])
     assert rc == 0
     assert "kajtar: completed" in capsys.readouterr().out
     with xr.open_dataset(tmp_path / "c" / "study.nc") as study:

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 SETUP = ('pip install -e ".[test]" && sphbc compare dambreak --schemes monaghan,liu-shao,mirror',
          "python -m pytest -q")
-SKIP = {"synopsis": re.compile(r"\[|\b(CASE|FILE|DIR|NAME)\b|my_case\.toml"),
+SKIP = {"synopsis": re.compile(r"\[|\b(CASE|FILE|DIR|NAME|HOST)\b|my_case\.toml"),
         "the test command": re.compile(r"python -m pytest"),
         "a study (minutes)": re.compile(r"python studies/"),
         "the example plugin": re.compile(r"kajtar")}

@@ -308,7 +308,7 @@ def test_compare_stops_the_whole_study_on_a_signal(tmp_path, sig):
     out = tmp_path / "study"
     proc = subprocess.Popen(
         [sys.executable, "-m", "sphbc.cli", "compare", "dambreak", "--schemes",
-         "liu-shao,mirror", "--workers", "1", "--resolution", "10", "--threads", "1",
+         "liu-shao,mirror", "--resolution", "10", "--threads", "1",
          "--t-end", T_END, "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     _, _, stderr = stop_after(proc, out / "dambreak-liu-shao.nc", 2, sig)
@@ -324,7 +324,7 @@ def test_compare_resume_skips_finished_runs_and_resumes_a_cut_off_one(tmp_path):
     the interrupted run (bit for bit an uninterrupted one), runs the missing one, and a
     second ``--resume`` rewrites nothing."""
     out = tmp_path / "study"
-    argv = ["compare", "dambreak", "--schemes", "liu-shao,mirror", "--workers", "1",
+    argv = ["compare", "dambreak", "--schemes", "liu-shao,mirror",
             "--resolution", "10", "--threads", "1", "--t-end", T_END, "--out", str(out)]
     proc = subprocess.Popen([sys.executable, "-m", "sphbc.cli", *argv], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)

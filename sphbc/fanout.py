@@ -1,0 +1,207 @@
+"""Fan-out of independent runs: serially in this process, or over dask.distributed.
+
+One engine for ``sphbc compare``, ``sphbc sweep`` and the studies scripts:
+
+* neither ``workers`` nor ``scheduler``: the runs one after the other in this process,
+  each with ``threads`` numba threads (None: numba's default);
+* ``workers = N``: a :class:`distributed.LocalCluster` of N worker processes (spawned,
+  loopback only, one task thread each), every run with ``threads`` numba threads (default
+  1; the JIT cache on disk is shared);
+* ``scheduler = ADDRESS``: the runs go to an existing dask scheduler (its workers need
+  the same environment, plugins included, and the outputs' folder on a shared file
+  system: docs/cluster.md).
+
+A run travels as its plain config dict (:func:`sphbc.api.execute`) and writes its own
+file; what comes back is a small :class:`Outcome`.  A refused run (a one-line
+:class:`sphbc.errors.SphbcError`), one that raises anything else, and one whose worker
+process dies are outcomes too and lose none of the others.  A run stopped by SIGINT or
+SIGTERM (serial), or a Ctrl-C in this process, stops the fan-out: nothing more starts,
+:class:`Interrupted` is raised after the finished runs are counted.
+"""
+import logging
+import os
+import signal
+import sys
+import threading
+import uuid
+from dataclasses import dataclass
+
+
+@dataclass
+class Outcome:
+    """What one run gave: its file (``path``), or why it has none (``refused``: the case
+    or a parameter refused in one line; ``failed``: anything else, e.g. a worker that
+    died); ``signal`` is the SIGINT/SIGTERM number that stopped it."""
+    label: object
+    path: str = None
+    refused: str = None
+    failed: str = None
+    signal: int = None
+
+
+class Interrupted(Exception):
+    """The fan-out was stopped by a signal during run ``label``; ``outcomes`` holds what
+    finished (or was cut off) before."""
+
+    def __init__(self, label, signum, outcomes):
+        super().__init__(f"interrupted during {label}")
+        self.label, self.signum, self.outcomes = label, signum, outcomes
+
+
+def run_one(config, threads=None, token=None):
+    """Run one config dict in this process (also the task a dask worker runs): an
+    :class:`Outcome` without its label.
+
+    ``token``: a dask task's mark.  When a worker dies, dask recomputes the results it
+    held, finished runs included; a finished run leaves ``<out>.<token>.done`` beside its
+    file, and a recomputation that finds it returns the file instead of running again."""
+    from .api import execute
+    from .errors import SphbcError
+    if threads:
+        config = dict(config, threads=int(threads))
+    done = _done_mark(config, token)
+    if done is not None and os.path.exists(done):
+        return Outcome(None, path=config["out"])
+    try:
+        sim, path = execute(config)
+    except SphbcError as exc:
+        return Outcome(None, refused=str(exc))
+    except Exception as exc:  # a plugin or core bug: the other runs go on
+        return Outcome(None, failed=f"{type(exc).__name__}: {exc}")
+    if sim is None:  # resume: finished already, kept as it is
+        return Outcome(None, path=path)
+    signum = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
+    if done is not None and signum is None:
+        open(done, "w").close()
+    return Outcome(None, path=path, signal=signum)
+
+
+def _done_mark(config, token):
+    return None if token is None or not config.get("out") else f"{config['out']}.{token}.done"
+
+
+def fan_out(configs, labels=None, workers=None, scheduler=None, threads=None, progress=True):
+    """Run every config; return [:class:`Outcome`] in the order given.
+
+    ``labels`` name the runs in the outcomes and in the progress bar (default: their
+    index).  See the module docstring for ``workers``, ``scheduler`` and ``threads``."""
+    labels = list(range(len(configs))) if labels is None else list(labels)
+    if workers is None and scheduler is None:
+        return _serial(configs, labels, threads, progress)
+    return _distributed(configs, labels, workers, scheduler, threads, progress)
+
+
+def _bar(total, progress):
+    from tqdm import tqdm
+    return tqdm(total=total, unit="run", desc="runs", leave=False, file=sys.stderr,
+                disable=not (progress and sys.stderr.isatty()))
+
+
+def _label(outcome, label):
+    outcome.label = label
+    return outcome
+
+
+def _serial(configs, labels, threads, progress):
+    outcomes = []
+    with _bar(len(configs), progress) as bar:
+        for config, label in zip(configs, labels):
+            outcome = _label(run_one(config, threads), label)
+            outcomes.append(outcome)
+            bar.update()
+            if outcome.signal:
+                raise Interrupted(label, outcome.signal, outcomes)
+    return outcomes
+
+
+def _distributed(configs, labels, workers, scheduler, threads, progress):
+    from .errors import ConfigError
+    try:
+        import dask
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise ConfigError("--workers/--scheduler need dask.distributed: pip install "
+                          "distributed") from None
+    if workers is not None and workers < 1:
+        raise ConfigError(f"workers = {workers}: must be >= 1")
+    threads = 1 if threads is None else threads
+    cluster = None
+    # a run that kills its worker is reported, not retried on the next worker
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0,
+                          "distributed.worker.daemon": False}):
+        try:
+            if scheduler is None:
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       host="127.0.0.1", dashboard_address=None,
+                                       memory_limit=0, silence_logs=logging.ERROR)
+                client = Client(cluster)
+            else:
+                client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except OSError as exc:
+            raise ConfigError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+        try:
+            token = uuid.uuid4().hex
+            futures = [client.submit(run_one, c, threads, f"{token}-{i}",
+                                     key=f"sphbc-run-{i}-{_key(label)}", pure=False)
+                       for i, (c, label) in enumerate(zip(configs, labels))]
+            index = {f.key: i for i, f in enumerate(futures)}
+            outcomes = [None] * len(configs)
+            with _bar(len(configs), progress) as bar, _term_as_interrupt() as term:
+                try:
+                    for future in as_completed(futures):
+                        i = index[future.key]
+                        try:
+                            outcome = future.result()
+                        except Exception as exc:  # KilledWorker: the process died
+                            outcome = Outcome(None, failed=f"{type(exc).__name__}: the run's "
+                                              "worker process died")
+                        outcomes[i] = _label(outcome, labels[i])
+                        bar.update()
+                        if outcome.signal:
+                            raise Interrupted(labels[i], outcome.signal,
+                                              [o for o in outcomes if o])
+                except KeyboardInterrupt:
+                    running = next((labels[i] for i, o in enumerate(outcomes) if o is None),
+                                   "the study")
+                    raise Interrupted(running, term.signum, [o for o in outcomes if o]) \
+                        from None
+                finally:
+                    client.cancel([f for f in futures if not f.done()])
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+            for i, c in enumerate(configs):
+                mark = _done_mark(c, f"{token}-{i}")
+                if mark is not None and os.path.exists(mark):
+                    os.remove(mark)
+    return outcomes
+
+
+CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
+
+
+class _term_as_interrupt:
+    """While the client waits (main thread only): SIGTERM raises KeyboardInterrupt as
+    SIGINT does, so that both cancel the runs and close the cluster; ``signum`` says
+    which came."""
+
+    def __enter__(self):
+        self.signum, self.saved = signal.SIGINT, None
+        if threading.current_thread() is threading.main_thread():
+            self.saved = signal.signal(signal.SIGTERM, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        self.signum = signum
+        raise KeyboardInterrupt
+
+    def __exit__(self, *exc):
+        if self.saved is not None:
+            signal.signal(signal.SIGTERM, self.saved)
+        return False
+
+
+def _key(label):
+    text = "-".join(map(str, label)) if isinstance(label, tuple) else str(label)
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in text)

@@ -1,0 +1,206 @@
+"""The fan-out engine (sphbc.fanout on dask.distributed), ensembles and sweeps."""
+import csv
+import math
+import textwrap
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphbc import api, cli
+from sphbc.ensemble import overlap_markdown, overlaps, statistics
+from sphbc.errors import ConfigError
+from sphbc.study import compare
+
+# variables that say when and how long a run took, not what it computed
+CLOCK = ("wall_time_s", "history")
+
+
+def test_a_local_cluster_gives_the_serial_study_variable_by_variable(tmp_path):
+    """Two worker processes (loopback) and the serial run with the same numba thread count
+    write the same combined dataset: every variable equal, the clocks aside."""
+    config = dict(resolution=8, t_end=0.1, dt_out=0.05, threads=1, ensemble=2)
+    compare("dambreak", ["mirror", "monaghan"], tmp_path / "serial", **config)
+    compare("dambreak", ["mirror", "monaghan"], tmp_path / "cluster", workers=2, **config)
+    with xr.open_dataset(tmp_path / "serial" / "study.nc") as a, \
+            xr.open_dataset(tmp_path / "cluster" / "study.nc") as b:
+        assert dict(a.sizes) == dict(b.sizes) and a.sizes["member"] == 2
+        assert sorted(a.data_vars) == sorted(b.data_vars)
+        for name in a.data_vars:
+            if name not in CLOCK:
+                xr.testing.assert_identical(a[name], b[name])
+        assert (a["status"].values == "completed").all()
+        # member 1 really is another run: its positions differ from member 0's
+        assert not np.array_equal(a["x"].sel(member=0).values, a["x"].sel(member=1).values)
+
+
+def test_member_zero_is_the_plain_run_and_members_follow_their_seed():
+    base, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    x0, y0 = base.fluid.x.copy(), base.fluid.y.copy()
+    api.perturb_member(base, 0, 0.05, 7)
+    np.testing.assert_array_equal(base.fluid.x, x0)
+    one, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    api.perturb_member(one, 3, 0.05, 7)
+    d = np.concatenate([one.fluid.x - x0, one.fluid.y - y0]) / one.dx
+    assert 0 < np.abs(d).max() <= 0.05 and np.abs(d).mean() > 0.02
+    again, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    api.perturb_member(again, 3, 0.05, 7)
+    np.testing.assert_array_equal(again.fluid.x, one.fluid.x)
+    other, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    api.perturb_member(other, 3, 0.05, 8)
+    assert not np.array_equal(other.fluid.x, one.fluid.x)
+    assert one.ensemble == {"member": 3, "seed": 7, "perturb_dx": 0.05}
+
+
+@pytest.mark.parametrize("member, perturb, seed, field", [
+    (-1, 0.05, 0, "member"), (1, 0.3, 0, "perturb"), (1, -0.1, 0, "perturb"),
+    (1, 0.05, 1.5, "seed"), (True, 0.05, 0, "member")])
+def test_bad_ensemble_values_are_one_line_errors(member, perturb, seed, field):
+    sim, _ = api.prepare(case="hydrostatic", scheme="mirror", resolution=8)
+    with pytest.raises(ConfigError, match=field) as err:
+        api.perturb_member(sim, member, perturb, seed)
+    assert "\n" not in str(err.value)
+
+
+def test_statistics_are_over_completed_members_and_count_the_diverged():
+    rows = [{"scheme": "a", "member": 0, "status": "completed", "rms": 0.30},
+            {"scheme": "a", "member": 1, "status": "completed", "rms": 0.34},
+            {"scheme": "a", "member": 2, "status": "diverged: density", "rms": 9.0},
+            {"scheme": "b", "member": 0, "status": "completed", "rms": 0.36},
+            {"scheme": "b", "member": 1, "status": "completed", "rms": 0.40},
+            {"scheme": "c", "member": 0, "status": "completed", "rms": 0.33},
+            {"scheme": "c", "member": 1, "status": "refused: no"}]
+    a, b, c = statistics(rows)
+    assert (a["members"], a["completed"], a["diverged"], a["not_run"]) == (3, 2, 1, 0)
+    assert a["rms_mean"] == pytest.approx(0.32) and a["rms_max"] == 0.34
+    assert a["rms_std"] == pytest.approx(math.sqrt(2 * 0.02 ** 2))
+    assert c["not_run"] == 1 and math.isnan(c["rms_std"])  # one member: no spread
+    verdicts = {(x, y): v for x, y, _, v in overlaps([a, b, c])}
+    assert verdicts == {("a", "b"): "apart", ("a", "c"): "overlap", ("b", "c"): "apart"}
+    assert "| a / b | apart |" in overlap_markdown([a, b, c])
+
+
+CRASHY = '''
+import os
+from sphbc.params import Param
+from sphbc.registry import hookimpl
+
+
+class Crashy:
+    def __init__(self, mode="raise"):
+        if mode == "exit":
+            os._exit(3)  # the worker process dies
+        raise RuntimeError("boom")
+
+
+@hookimpl
+def sphbc_register_schemes(register):
+    register("crashy", Crashy, "a test scheme whose factory raises or exits",
+             {"mode": Param("raise", "raise or exit", choices=("raise", "exit"))})
+'''
+
+
+@pytest.fixture
+def crashy_on_the_path(tmp_path, monkeypatch):
+    """A scheme package installed for spawned workers: a module and its dist-info (entry
+    point group ``sphbc``) in a folder on sys.path."""
+    site = tmp_path / "site"
+    (site / "crashy_sphbc-0.1.dist-info").mkdir(parents=True)
+    (site / "crashy_sphbc.py").write_text(CRASHY)
+    (site / "crashy_sphbc-0.1.dist-info" / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: crashy-sphbc\nVersion: 0.1\n")
+    (site / "crashy_sphbc-0.1.dist-info" / "entry_points.txt").write_text(
+        "[sphbc]\ncrashy = crashy_sphbc\n")
+    # spawned processes start with the parent's sys.path (multiprocessing's spawn)
+    monkeypatch.syspath_prepend(str(site))
+    monkeypatch.setenv("SPHBC_BUILTIN_ONLY", "0")  # the workers inherit it (conftest.py)
+    return site
+
+
+def test_a_sweep_delivers_every_point_a_failing_one_marked_and_resume_skips(
+        tmp_path, crashy_on_the_path, capsys):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(textwrap.dedent('''
+        case = "hydrostatic"
+        t_end = 0.02
+        [settings]
+        alpha = 0.02
+        [[points]]
+        scheme = "mirror"
+        resolution = 8
+        [[points]]
+        scheme = "crashy"
+        resolution = 8
+        [[points]]
+        scheme = "crashy"
+        resolution = 8
+        "scheme.mode" = "exit"
+        [[points]]
+        scheme = "monaghan"
+        resolution = 8
+    '''))
+    out = tmp_path / "out"
+    argv = ["sweep", str(sweep), "--out", str(out), "--workers", "2"]
+    assert cli.main(argv) == 0
+    with open(out / "sweep.csv") as fh:
+        status = {r["file"]: r["status"] for r in csv.DictReader(fh)}
+    assert status["scheme=mirror_resolution=8.nc"] == "completed"
+    assert status["scheme=monaghan_resolution=8.nc"] == "completed"
+    refused = status["scheme=crashy_resolution=8.nc"]
+    assert refused.startswith("refused: plugin") and "boom" in refused
+    assert status["scheme=crashy_resolution=8_scheme.mode=exit.nc"].startswith(
+        "failed: KilledWorker")
+    with xr.open_dataset(out / "sweep.nc") as table:
+        assert set(table["status"].dims) == {"scheme", "resolution", "scheme.mode"}
+    stamps = {p.name: p.stat().st_mtime_ns for p in out.glob("*.nc") if p.name != "sweep.nc"}
+    assert len(stamps) == 2
+    assert cli.main(argv + ["--resume"]) == 0
+    assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.nc")
+            if p.name != "sweep.nc"} == stamps
+
+
+def test_a_grid_sweep_has_one_dimension_per_swept_parameter(tmp_path):
+    sweep = tmp_path / "g.toml"
+    sweep.write_text(textwrap.dedent('''
+        case = "hydrostatic"
+        t_end = 0.02
+        [grid]
+        scheme = ["mirror", "monaghan"]
+        alpha = [0.02, 0.05]
+        member = [0, 1]
+    '''))
+    assert cli.main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--threads", "1"]) == 0
+    table = xr.open_dataset(tmp_path / "o" / "sweep.nc")
+    assert dict(table["hydrostatic_rms"].sizes) == {"scheme": 2, "alpha": 2, "member": 2}
+    rms = table["hydrostatic_rms"]
+    assert np.isfinite(rms.values).all()
+    assert not (rms.sel(member=0) == rms.sel(member=1)).all()  # members differ
+
+
+@pytest.mark.parametrize("text, field", [
+    ('t_end = 1\n[grid]\nscheme = ["mirror"]', "case"),
+    ('case = "hydrostatic"', "grid"),
+    ('case = "hydrostatic"\n[grid]\nscheme = []', "grid.scheme"),
+    ('case = "hydrostatic"\nbogus = 1\n[grid]\nscheme = ["mirror"]', "bogus"),
+    ('case = "hydrostatic"\n[grid\n', "TOML"),
+])
+def test_bad_sweep_files_are_one_line_errors(tmp_path, capsys, text, field):
+    sweep = tmp_path / "bad.toml"
+    sweep.write_text(text)
+    assert cli.main(["sweep", str(sweep), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert field in err and "\n" not in err
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--workers", "0"], "--workers"),
+    (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler"),
+    (["--ensemble", "0"], "--ensemble"),
+    (["--ensemble", "2", "--perturb", "0.5"], "perturb"),
+])
+def test_bad_fan_out_options_are_one_line_errors(tmp_path, capsys, argv, field):
+    rc = cli.main(["compare", "hydrostatic", "--schemes", "mirror", "--resolution", "8",
+                   "--t-end", "0.02", "--out", str(tmp_path / "c"), *argv])
+    assert rc == 2
+    err = capsys.readouterr().err.strip()
+    assert field in err and "\n" not in err
