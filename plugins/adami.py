@@ -32,9 +32,12 @@ code-to-code reference).
   own velocity v_w = 0 (their section 2.3).
 
 ``pressure_offset`` (not in the paper; TrixiParticles' ``AdamiPressureExtrapolation(;
-pressure_offset)``, "to prevent penetration"): a constant added to p_w, in units of
-rho0 g H, so that the wall pushes a fluid particle whose own pressure is <= 0 (a thin
-film, the surge tip); 0 by default, the paper's wall.
+pressure_offset)``, "to prevent penetration"): a constant added to p_w where fluid is in
+its support, in units of rho0 g H, so that the wall pushes a fluid particle whose own
+pressure is <= 0 (a thin film, the surge tip), which the paper's wall lets creep
+through.  Default 0.1 (0: the paper's wall): in the dam break at H/dx 40 no member of a
+3-member ensemble lets a particle out with it (2 of 3 do with 0), the still tank's error
+stays below 1 % (studies/RESULTS.md, "adami's pressure offset").
 
 Choices the paper leaves open: the layers' count (enough to fill 2h: three at the
 default h = 1.3 dx), the un-weighted kernel sum of eq. 27 as printed (not a volume
@@ -50,7 +53,8 @@ from sphbc.kernels import kernel_w
 from sphbc.neighbours import CellGrid
 from sphbc.params import Param
 from sphbc.registry import hookimpl
-from sphbc.wall_particles import at_rest, wall_lattice
+from sphbc.wall_particles import (at_rest, offset_pressure, pressure_offset_param,
+                                  wall_lattice)
 
 
 @njit(cache=True, parallel=True)
@@ -98,7 +102,7 @@ def adami_values(sim, px, py, grid=None):
 class AdamiWall:
     """Adami et al. (2012) dummy wall particles (one instance per run)."""
 
-    def __init__(self, slip="no-slip", pressure_offset=0.0):
+    def __init__(self, slip="no-slip", pressure_offset=0.1):
         self.slip = slip
         self.pressure_offset = pressure_offset
 
@@ -112,9 +116,7 @@ class AdamiWall:
     def sphbc_boundary_update(self, sim):
         lat, vs = self.lattice, self.virtual
         p, u, v, sw = adami_values(sim, lat.x, lat.y)
-        if self.pressure_offset:
-            p = p + np.where(sw > 0.0, self.pressure_offset * sim.rho0 * sim.g * sim.H, 0.0)
-        vs.p = p
+        vs.p = p = offset_pressure(p, sw > 0.0, self.pressure_offset, sim)
         vs.rho = density_above_tension_floor(p, sim.rho0, sim.c0, sim.gamma)
         vs.u, vs.v = (-u, -v) if self.slip == "no-slip" else (u, v)
 
@@ -132,10 +134,7 @@ PARAMS = {
     "slip": Param("no-slip", "no-slip (wall velocity 2 v_w - v~ in the viscous terms, Adami et "
                   "al. 2012 eq. 22) or free-slip (no viscous fluid-wall interaction, as the "
                   "paper and TrixiParticles' dam break)", choices=("no-slip", "free-slip")),
-    "pressure_offset": Param(0.0, "added to the extrapolated wall pressure of every wall particle "
-                             "with fluid in its support, in units of rho0 g H (TrixiParticles' "
-                             "AdamiPressureExtrapolation pressure_offset, against penetration; "
-                             "not in the paper)", low=0.0, high=1.0),
+    "pressure_offset": pressure_offset_param(0.1),
 }
 
 

@@ -33,6 +33,9 @@ ghost masses are rho0 dx^2, velocities are always Shepard and the continuity sum
 the wall's velocity; here each follows Marrone et al.  (The liu-shao variant with Shepard
 measured P1 RMS 0.476 against Buchner, studies/RESULTS.md.)  Its own wall pressure
 (``probe_p_scheme``): the MLS pressure at the probe point, what Marrone et al. read.
+``pressure_offset`` (not in the paper: TrixiParticles' offset against penetration,
+:func:`sphbc.wall_particles.offset_pressure`) adds a constant to the ghost pressure where
+the image has fluid, in units of rho0 g H, before its density is taken.
 """
 import numpy as np
 
@@ -41,18 +44,21 @@ from sphbc.interpolation import METHODS, MLS, interpolate
 from sphbc.params import Param
 from sphbc.record import fluid_values_at
 from sphbc.registry import hookimpl
-from sphbc.wall_particles import CORNER, at_rest, wall_lattice
+from sphbc.wall_particles import (CORNER, at_rest, offset_pressure, pressure_offset_param,
+                                  wall_lattice)
 
 
 class MarroneGhosts:
     """Marrone et al. (2011) fixed ghost particles (one instance per run)."""
 
     def __init__(self, slip="free-slip", velocity_interpolation="mls",
-                 continuity_velocity="ghost", mls_min_det=1e-4, mls_max_gain=2.0):
+                 continuity_velocity="ghost", mls_min_det=1e-4, mls_max_gain=2.0,
+                 pressure_offset=0.0):
         self.slip = slip
         self.velocity_method = METHODS[velocity_interpolation]
         self.continuity_velocity = continuity_velocity
         self.mls = dict(min_det=mls_min_det, max_gain=mls_max_gain)
+        self.pressure_offset = pressure_offset
 
     @hookimpl
     def sphbc_boundary_setup(self, sim):
@@ -74,7 +80,8 @@ class MarroneGhosts:
         vals, wsum, _ = self._at_nodes(sim, [f.p, f.u, f.v] if same else [f.p], MLS)
         u, v = vals[1:] if same else self._at_nodes(sim, [f.u, f.v], self.velocity_method)[0]
         wet = wsum > 0.0
-        vs.p = np.ascontiguousarray(np.where(wet, vals[0] + self.dp_hydro, 0.0))
+        vs.p = np.ascontiguousarray(offset_pressure(np.where(wet, vals[0] + self.dp_hydro, 0.0),
+                                                    wet, self.pressure_offset, sim))
         vs.rho = density_above_tension_floor(vs.p, sim.rho0, sim.c0, sim.gamma)
         vs.m = vs.rho * lat.volume
         if self.slip == "free-slip":
@@ -110,6 +117,7 @@ PARAMS = {
                          "neighbours' position covariance (units of h^4)", low=0.0, high=1.0),
     "mls_max_gain": Param(2.0, "MLS falls back to Shepard where the sum of |MLS weights| "
                           "exceeds this (noise amplification)", low=1.0),
+    "pressure_offset": pressure_offset_param(),
 }
 
 

@@ -32,6 +32,9 @@ Choices the paper leaves open: the ghost nodes of deeper layers lie deeper in th
 (2 d from their particle), the gradient carrying the density back over that distance;
 fluid volumes m_f / rho_f; the core's negative-pressure policy applying to p_b; the
 kernel sum threshold (DualSPHysics' MdbcThreshold, default 0) is not used.
+``pressure_offset`` (not in the paper: TrixiParticles' offset against penetration,
+:func:`sphbc.wall_particles.offset_pressure`) adds a constant to p_b where the image has
+fluid, in units of rho0 g H.
 """
 import numpy as np
 
@@ -39,27 +42,30 @@ from sphbc.eos import pressure_array
 from sphbc.interpolation import corrected_interpolate
 from sphbc.params import Param
 from sphbc.registry import hookimpl
-from sphbc.wall_particles import at_rest, wall_lattice
+from sphbc.wall_particles import (at_rest, offset_pressure, pressure_offset_param,
+                                  wall_lattice)
 
 
 def ghost_density(sim, lat, min_det):
-    """(rho_b, used corrected interpolation) of the wall particles of ``lat`` from
-    ``sim.fluid``: kernel-corrected rho and grad rho at their images, extrapolated back;
-    Shepard at the image where |det A| < ``min_det``; rho0 with no fluid there."""
+    """(rho_b, used corrected interpolation, fluid at the image) of the wall particles of
+    ``lat`` from ``sim.fluid``: kernel-corrected rho and grad rho at their images,
+    extrapolated back; Shepard at the image where |det A| < ``min_det``; rho0 with no
+    fluid there."""
     f = sim.fluid
     nb = sim.fluid_grid.query(lat.ix, lat.iy)
     rho_g, gx, gy, _, wsum, ok = corrected_interpolate(lat.ix, lat.iy, nb, f, f.rho, sim.h,
                                                        sim.kernel_id, min_det)
     rho = rho_g + (lat.x - lat.ix) * gx + (lat.y - lat.iy) * gy
-    return np.where(wsum > 0.0, rho, sim.rho0), ok
+    return np.where(wsum > 0.0, rho, sim.rho0), ok, wsum > 0.0
 
 
 class ModifiedDBC:
     """English et al. (2022) mDBC wall particles (one instance per run)."""
 
-    def __init__(self, min_det=1e-3, min_density="none"):
+    def __init__(self, min_det=1e-3, min_density="none", pressure_offset=0.0):
         self.min_det = min_det
         self.clamp = min_density == "rho0"
+        self.pressure_offset = pressure_offset
 
     @hookimpl
     def sphbc_boundary_setup(self, sim):
@@ -68,12 +74,13 @@ class ModifiedDBC:
 
     @hookimpl
     def sphbc_boundary_update(self, sim):
-        rho, self.corrected = ghost_density(sim, self.lattice, self.min_det)
+        rho, self.corrected, wet = ghost_density(sim, self.lattice, self.min_det)
         if self.clamp:
             rho = np.maximum(rho, sim.rho0)
         vs = self.virtual
         vs.rho = np.ascontiguousarray(rho)
-        vs.p = pressure_array(vs.rho, sim.rho0, sim.c0, sim.gamma)
+        vs.p = offset_pressure(pressure_array(vs.rho, sim.rho0, sim.c0, sim.gamma), wet,
+                               self.pressure_offset, sim)
 
     @hookimpl
     def sphbc_boundary_sources(self, sim):
@@ -85,6 +92,7 @@ PARAMS = {
                      "its Shepard value is used (DualSPHysics: 1e-3)", low=0.0),
     "min_density": Param("none", "floor of the wall density: none (DualSPHysics' corrected "
                          "value as it is) or rho0 (p_b >= 0)", choices=("none", "rho0")),
+    "pressure_offset": pressure_offset_param(),
 }
 
 

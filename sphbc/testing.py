@@ -61,7 +61,8 @@ WALL_HEIGHT = 30 * DX  # high enough that nothing launched at 2 sqrt(gH) flies o
 
 # tolerances, stated once (the guide and the report quote them)
 CROSSING_TOL = 1e-9 * DX          # a particle this far behind a wall line has crossed it
-STILL_WATER_TSTAR = 1.0           # run length t* = t sqrt(g/H), the case's settling damping on
+STILL_WATER_TSTAR = 5.0           # run length t* = t sqrt(g/H): 2 t* past the settling damping
+STILL_WATER_RESOLUTIONS = (10, 20)  # H/dx of the still-water cases
 STILL_WATER_RMS = 0.03            # RMS of (p - rho0 g (eta - y)) / (rho0 g H)
 SYMMETRY_STEPS = 20
 SYMMETRY_MIN_STEPS = 10           # a divergence at or before this step fails the symmetry checks
@@ -434,25 +435,31 @@ def launch_and_watch(sut, geometry, launch):
 
 
 def still_water(sut, data):
-    """Still water in a tank (case ``hydrostatic`` as it is, velocities relaxed while
-    t* < 3; H/dx 8-12, length H to 2H) keeps hydrostatic pressure: after t* = 1 the RMS
-    of (p - rho0 g (eta - y)) / (rho0 g H) over the fluid is <= 3 % (twice the README's
-    1.5 % target at H/dx = 40), eta the fitted free surface mean(p / (rho0 g) + y)."""
-    resolution = data.draw(st.integers(8, 12), label="resolution")
-    cells = data.draw(st.integers(resolution, 2 * resolution), label="length / dx")
-    case = build_case("hydrostatic", {"H": H, "tank_length": cells * H / resolution})
-    sim = Simulation(case, resolve(NUMERICS, {}), resolution, sut.name, sut.make(), sut.params)
-    _start(sim)
-    t_end = STILL_WATER_TSTAR * math.sqrt(H / G)
-    while sim.t < t_end:
-        reason = advance(sim)
-        assert reason is None, f"still water diverged ({reason}) at t = {sim.t:.4g} s"
-    f = sim.fluid
-    eta = np.mean(f.p / (RHO0 * G) + f.y)
-    rms = float(np.sqrt(np.mean(((f.p - RHO0 * G * (eta - f.y)) / (RHO0 * G * H)) ** 2)))
-    assert rms <= STILL_WATER_RMS, (f"hydrostatic RMS error {100 * rms:.2f} % > "
-                                    f"{100 * STILL_WATER_RMS:g} % at t* = {STILL_WATER_TSTAR:g} "
-                                    f"(H/dx = {resolution}, {f.n} particles)")
+    """Still water in a tank of length 2H (case ``hydrostatic`` as it is, velocities
+    relaxed while t* < 3) at the fixed resolutions H/dx 10 and 20 keeps hydrostatic
+    pressure: at t* = 5 the RMS of (p - rho0 g (eta - y)) / (rho0 g H) over the fluid is
+    <= 3 % at both (twice the README's 1.5 % target at H/dx = 40), eta the fitted free
+    surface mean(p / (rho0 g) + y).  Fixed cases, not drawn: every run measures the same."""
+    errors = {}
+    for resolution in STILL_WATER_RESOLUTIONS:
+        case = build_case("hydrostatic", {"H": H, "tank_length": 2.0 * H})
+        sim = Simulation(case, resolve(NUMERICS, {}), resolution, sut.name, sut.make(),
+                         sut.params)
+        _start(sim)
+        t_end = STILL_WATER_TSTAR * math.sqrt(H / G)
+        while sim.t < t_end:
+            reason = advance(sim)
+            assert reason is None, (f"still water diverged ({reason}) at t = {sim.t:.4g} s "
+                                    f"(H/dx = {resolution})")
+        f = sim.fluid
+        eta = np.mean(f.p / (RHO0 * G) + f.y)
+        errors[resolution] = float(np.sqrt(np.mean(((f.p - RHO0 * G * (eta - f.y))
+                                                    / (RHO0 * G * H)) ** 2)))
+    worst = max(errors.values())
+    assert worst <= STILL_WATER_RMS, (
+        f"hydrostatic RMS error {100 * worst:.2f} % > {100 * STILL_WATER_RMS:g} % at t* = "
+        f"{STILL_WATER_TSTAR:g} (" + ", ".join(f"{100 * e:.2f} % at H/dx {r}"
+                                              for r, e in errors.items()) + ", tank 2H)")
 
 
 def _compare(a, b, what, mirror_x=None):
@@ -737,7 +744,7 @@ class Property:
 
 PROPERTIES = {p.name: p for p in (
     Property("no_crossing", no_crossing, 20),
-    Property("still_water", still_water, 3),
+    Property("still_water", still_water, 1),
     Property("reflection_symmetry", reflection_symmetry, 10),
     Property("permutation_invariance", permutation_invariance, 10),
     Property("momentum", momentum, 15),

@@ -191,3 +191,21 @@ def at_rest(lattice, rho0, continuity_at_rest=True, alpha_factor=1.0):
     return ParticleSet(lattice.x, lattice.y, z, z, np.full(lattice.n, rho0), z,
                        rho0 * lattice.volume, kind=lattice.kind, uc=still, vc=still,
                        alpha_factor=alpha_factor)
+
+
+def pressure_offset_param(default=0.0):
+    """The ``pressure_offset`` parameter of a pressure-only wall (adami, mdbc, marrone)."""
+    from .params import Param
+    return Param(default, "added to the wall particles' pressure wherever fluid is in their "
+                 "support, in units of rho0 g H, so that the wall pushes fluid whose own "
+                 "pressure is <= 0 (TrixiParticles' AdamiPressureExtrapolation "
+                 "pressure_offset, 'to prevent penetration'; not in the schemes' papers)",
+                 low=0.0, high=1.0)
+
+
+def offset_pressure(p, wet, offset, sim):
+    """``p`` + offset rho0 g H where ``wet`` (wall particles with fluid in their support):
+    TrixiParticles' pressure offset against penetration (``pressure_offset_param``)."""
+    if not offset:
+        return p
+    return np.where(wet, p + offset * sim.rho0 * sim.g * sim.H, p)

@@ -27,9 +27,11 @@ def _prepared(slip="no-slip", seed=0):
 def test_eq27_against_a_sum_over_every_fluid_particle():
     """The wall particles' p and velocity are eq. 27 and eq. 22 summed over every fluid
     particle (brute force, numpy): p_w = (sum p_f W + g . sum rho_f (x_w - x_f) W) / sum W
-    with g = (0, -g), v_w = -sum v_f W / sum W; no fluid in the support: p = 0."""
+    + the default pressure offset 0.1 rho0 g H, with g = (0, -g), v_w = -sum v_f W / sum W;
+    no fluid in the support: p = 0 (no offset either)."""
     sim = _prepared()
     f, vs = sim.fluid, sim.virtual
+    offset = 0.1 * sim.rho0 * sim.g * sim.H
     for k in range(vs.n):
         r = np.hypot(vs.x[k] - f.x, vs.y[k] - f.y)
         w = np.array([kernel_w(v, sim.h, sim.kernel_id) for v in r])
@@ -37,12 +39,13 @@ def test_eq27_against_a_sum_over_every_fluid_particle():
             assert vs.p[k] == 0.0
             continue
         p = (np.sum(f.p * w) - sim.g * np.sum(f.rho * (vs.y[k] - f.y) * w)) / w.sum()
-        assert vs.p[k] == pytest.approx(p, rel=1e-12, abs=1e-9)
+        assert vs.p[k] == pytest.approx(p + offset, rel=1e-12, abs=1e-9)
         assert vs.u[k] == pytest.approx(-np.sum(f.u * w) / w.sum(), rel=1e-12, abs=1e-12)
         assert vs.v[k] == pytest.approx(-np.sum(f.v * w) / w.sum(), rel=1e-12, abs=1e-12)
     assert vs.alpha_factor == 1.0
     np.testing.assert_array_equal(vs.uc, 0.0)  # continuity sees the wall's own velocity
-    # its own wall pressure: eq. 27 at the probe points themselves
+    # its own wall pressure: eq. 27 at the probe points themselves (no offset: the load
+    # the fluid puts on the wall)
     px, py = np.array([0.3, 0.61, 1.2]), np.array([0.0, 0.0, 0.2])
     own = sim.hook.sphbc_wall_pressure(sim=sim, px=px, py=py)
     for k in range(px.size):
@@ -66,7 +69,8 @@ def test_wall_continues_the_hydrostatic_gradient():
     """In the initial still tank the floor's wall particles carry rho0 g (H - y_w), more than
     the fluid above them (within 1 % of rho0 g H, away from the corners): the body-force
     term has the right sign.  Without it they would read the fluid's mean pressure."""
-    sim, _ = api.prepare(case="hydrostatic", scheme="adami", resolution=10)
+    sim, _ = api.prepare(case="hydrostatic", scheme="adami", resolution=10,
+                         settings={"scheme.pressure_offset": 0.0})
     sim.hook.sphbc_boundary_setup(sim=sim)
     sim.evaluate_rates()
     vs = sim.virtual
@@ -75,3 +79,22 @@ def test_wall_continues_the_hydrostatic_gradient():
     scale = sim.rho0 * sim.g * sim.H
     err = (vs.p[floor] - sim.rho0 * sim.g * (sim.H - vs.y[floor])) / scale
     assert np.abs(err).max() < 0.01, np.abs(err).max()
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.1, 0.37])
+def test_the_pressure_offset_is_added_where_fluid_is_in_the_support(offset):
+    """scheme.pressure_offset: p_w = eq. 27 + offset rho0 g H at every wall particle with
+    fluid in its support, 0 elsewhere; the density follows the offset pressure."""
+    sim, _ = api.prepare(case="hydrostatic", scheme="adami", resolution=10,
+                         settings={"scheme.pressure_offset": offset})
+    sim.hook.sphbc_boundary_setup(sim=sim)
+    sim.evaluate_rates()
+    vs = sim.virtual
+    p, _, _, wsum = adami_values(sim, vs.x, vs.y)
+    wet = wsum > 0.0
+    assert wet.any() and (~wet).any()
+    np.testing.assert_allclose(vs.p[wet], p[wet] + offset * sim.rho0 * sim.g * sim.H,
+                               rtol=1e-13)
+    np.testing.assert_array_equal(vs.p[~wet], 0.0)
+    from sphbc.eos import density_array
+    np.testing.assert_allclose(vs.rho, density_array(vs.p, sim.rho0, sim.c0), rtol=1e-13)

@@ -54,18 +54,19 @@ OPT_IN = {
 # show is a fixed-example test below instead.
 RMS = r"hydrostatic RMS error (\S+) % > 3 %"
 FINDINGS = {
+    # still water: fixed cases (H/dx 10 and 20, tank 2H, t* = 5, the same every run),
+    # measured with `python -m pytest tests/test_conformance.py -k still_water`; the band
+    # is the worst case's RMS in %
     ("monaghan", "still_water", "default"): Finding(
-        "measured RMS 8.31 % > 3 % at t* = 1 (H/dx = 8, 64 particles): no wall pressure, the "
-        "truncated kernel next to the wall disturbs the pressure", RMS, (3.0, 10.0)),
+        "measured RMS 5.34 % at H/dx 10, 4.81 % at H/dx 20 (> 3 %, t* = 5): no wall "
+        "pressure, the truncated kernel next to the wall disturbs the pressure", RMS, (4.0, 7.0)),
     ("liu-shao", "still_water", "default"): Finding(
-        "measured RMS 11.98 % > 3 % at t* = 1 (H/dx = 8, 64 particles): the repulsion "
-        "(coef 0.01) holds the first row 1.24 dx off every wall and the small tank has not "
-        "settled by t* = 1 (7.15 % at t* = 3); not the t = 0 kick: with "
-        "scheme.startup_tstar = 0.5 it is 12.24 % (tests/test_liu_shao_start.py)",
-        RMS, (3.0, 14.0)),
+        "measured RMS 4.98 % at H/dx 10 (> 3 %), 2.62 % at H/dx 20 (t* = 5): the repulsion "
+        "(coef 0.01) holds the first row about 1.2 dx off every wall, a large part of the "
+        "depth at H/dx 10", RMS, (3.5, 6.5)),
     ("kajtar", "still_water", "default"): Finding(
-        "measured RMS 22.97 % > 3 % at t* = 1 (H/dx = 8, 64 particles): no wall pressure, "
-        "the boundary force holds the fluid ~1.2 dx off the wall", RMS, (3.0, 26.0)),
+        "measured RMS 6.45 % at H/dx 10, 3.77 % at H/dx 20 (> 3 %, t* = 5): no wall "
+        "pressure, the boundary force holds the fluid ~1.2 dx off the wall", RMS, (4.5, 8.5)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "

@@ -56,3 +56,28 @@ def test_arrays_keep_shape_and_accept_lists():
     assert p.dtype == np.float64 and p.shape == (3,)
     r = density_array(np.zeros((2, 3)), RHO0, C0)
     assert r.shape == (2, 3) and np.all(r == RHO0)
+
+
+@given(rho=st.lists(st.floats(min_value=900.0, max_value=1100.0), min_size=1, max_size=20),
+       gamma=st.sampled_from([1.0, 3.0, 7.0]))
+def test_every_exponent_is_the_tait_formula_and_inverts(rho, gamma):
+    """numerics.eos_gamma: the fast paths (gamma 7 by products, 1 linear) and the general
+    pow give B ((rho/rho0)^gamma - 1) with B = rho0 c0^2 / gamma, and the inverse inverts."""
+    rho = np.array(rho)
+    b = RHO0 * C0 ** 2 / gamma
+    p = pressure_array(rho, RHO0, C0, gamma)
+    np.testing.assert_allclose(p, b * ((rho / RHO0) ** gamma - 1.0), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(density_array(p, RHO0, C0, gamma), rho, rtol=1e-12)
+    if gamma == 1.0:  # the linear EOS, p = c0^2 (rho - rho0)
+        np.testing.assert_allclose(p, C0 ** 2 * (rho - RHO0), rtol=1e-12, atol=1e-9)
+
+
+def test_a_run_uses_the_exponent_it_is_given():
+    from sphbc.api import prepare
+    sim, _ = prepare(case="hydrostatic", scheme="mirror", resolution=8,
+                     settings={"eos_gamma": 1.0})
+    f = sim.fluid
+    # the initial column: hydrostatic p, density from the linear inverse
+    np.testing.assert_allclose(f.rho, RHO0 + f.p / sim.c0 ** 2, rtol=1e-13)
+    sim._set_pressure()
+    np.testing.assert_allclose(f.p, sim.c0 ** 2 * (f.rho - RHO0), rtol=1e-12, atol=1e-9)
