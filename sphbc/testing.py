@@ -29,6 +29,7 @@ The strategies (:func:`wall_geometries`, :func:`particle_blocks`,
 properties.
 """
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -285,16 +286,18 @@ class Launch:
 @st.composite
 def launches(draw, geometry, max_speed=2.0):
     """A jittered block (:func:`particle_blocks`) launched at a random point of a wall
-    segment (corners and sharp edges included; on the tank's side walls within 8 dx of
-    the floor) from 0.25 to 3 dx off it, at up to ``max_speed`` sqrt(gH), at any angle
-    within 85 degrees of the wall normal, in still air (p = 0, rho = rho0)."""
+    segment (corners and sharp edges included; anywhere along it up to 8 dx above its
+    lower end: the whole floor and every block face, the tank's side walls near the
+    floor) from 0.25 to 3 dx off it, at up to ``max_speed`` sqrt(gH), at any angle within
+    85 degrees of the wall normal, in still air (p = 0, rho = rho0)."""
     segments = [seg for wall in geometry.walls for seg in wall.segments]
     a, b = segments[draw(st.integers(0, len(segments) - 1))]
     t, n, length = frame(a, b)
     if a[1] > b[1]:  # measure along the segment from its lower end
         a, b = b, a
         t = -t
-    u = draw(st.floats(0.0, min(1.0, 8 * DX / length)))
+    rise = b[1] - a[1]  # height gained along the segment
+    u = draw(st.floats(0.0, min(1.0, 8 * DX / rise) if rise > 0.0 else 1.0))
     target = a + u * length * t
     distance = draw(st.floats(0.25, 3.0)) * DX
     speed = draw(st.floats(0.0, max_speed)) * V_REF
@@ -772,6 +775,32 @@ def _examples(prop, max_examples):
     return max(1, round(prop.examples * settings.default.max_examples / 25))
 
 
+@contextmanager
+def module_independent_examples():
+    """While the kit runs, hypothesis draws no constants from the loaded local modules.
+
+    Hypothesis mixes into its draws, now and then, constants it finds in the source of
+    every local module imported so far, so a derandomised property's examples depend on
+    which modules (test files) were loaded before it: a finding measured with one test
+    file failed to replay in the whole suite.  Without them the examples depend on the
+    property and the scheme only.  (This reaches into hypothesis' internal providers
+    module; if it moves, the examples are drawn as hypothesis draws them.)"""
+    try:
+        from hypothesis.internal.conjecture import providers
+        local, cache, empty = (providers._get_local_constants, providers.CONSTANTS_CACHE,
+                               providers.Constants())
+    except (ImportError, AttributeError):
+        yield
+        return
+    providers._get_local_constants = lambda: empty
+    cache.cache.clear()
+    try:
+        yield
+    finally:
+        providers._get_local_constants = local
+        cache.cache.clear()
+
+
 def check_property(scheme, name, params=None, *, max_examples=None):
     """Run one property of :data:`PROPERTIES` against the scheme as a hypothesis test
     (derandomised, no deadline); raises the falsifying example's AssertionError."""
@@ -789,7 +818,8 @@ def check_property(scheme, name, params=None, *, max_examples=None):
         prop.check(sut, data)
 
     run.__name__ = f"{name}[{sut.name}]"
-    run()
+    with module_independent_examples():
+        run()
 
 
 def check_scheme(scheme, params=None, *, properties=None, max_examples=None):

@@ -41,7 +41,7 @@ MONAGHAN_VARIANTS = [
     ("spacing dx/8", {"scheme.spacing_over_dx": 0.125}),
 ]
 TRIXI_NUMERICS = {"scheme.slip": "free-slip", "h_over_dx": 2.0, "alpha": 0.01, "eos_gamma": 1.0,
-                  "delta_hydrostatic": False}
+                  "delta_hydrostatic": False, "scheme.pressure_offset": 0.0}
 # the options study: one change at a time from the defaults, per scheme: (label, settings)
 OPTIONS = {"liu-shao": [
     ("default", {}),
@@ -70,9 +70,9 @@ OPTIONS = {"liu-shao": [
     # numerics (validation run's meta block: free slip, h = 2 dx, alpha 0.01, linear EOS,
     # Molteni-Colagrossi diffusion without the hydrostatic correction), the code-to-code check
     "adami": [
-    ("default", {}),
+    ("pressure offset 0 (the paper's wall)", {"scheme.pressure_offset": 0.0}),
     ("pressure offset 0.02", {"scheme.pressure_offset": 0.02}),
-    ("pressure offset 0.1", {"scheme.pressure_offset": 0.1}),
+    ("default (pressure offset 0.1)", {}),
     ("TrixiParticles numerics", TRIXI_NUMERICS),
     ("TrixiParticles numerics, offset 0.02", {**TRIXI_NUMERICS, "scheme.pressure_offset": 0.02}),
     ("TrixiParticles numerics, offset 0.1", {**TRIXI_NUMERICS, "scheme.pressure_offset": 0.1}),

@@ -53,6 +53,7 @@ OPT_IN = {
 # test files run together: a finding that only some examples (or only the dev profile)
 # show is a fixed-example test below instead.
 RMS = r"hydrostatic RMS error (\S+) % > 3 %"
+CROSSED = r"^particle \d+ is (\S+) dx behind a wall"
 FINDINGS = {
     # still water: fixed cases (H/dx 10 and 20, tank 2H, t* = 5, the same every run),
     # measured with `python -m pytest tests/test_conformance.py -k still_water`; the band
@@ -67,6 +68,29 @@ FINDINGS = {
     ("kajtar", "still_water", "default"): Finding(
         "measured RMS 6.45 % at H/dx 10, 3.77 % at H/dx 20 (> 3 %, t* = 5): no wall "
         "pressure, the boundary force holds the fluid ~1.2 dx off the wall", RMS, (4.5, 8.5)),
+    # no crossing: launches anywhere along the floor and the block faces since 2026-12-17
+    # (before, only within 8 dx of each segment's lower end), examples independent of the
+    # loaded modules (testing.module_independent_examples); measured with
+    # `python -m pytest tests/test_conformance.py -k no_crossing`
+    ("adami", "no_crossing", "default"): Finding(
+        "measured: 8 particles launched along the floor at 1.98 sqrt(gH), 85 deg off the "
+        "normal, reach a step's face; one ends 0.00106 dx inside it after 130 steps (a "
+        "pressure-only wall; the 0.1 rho0 g H offset does not hold a fast grazing particle)",
+        CROSSED, (1e-4, 0.005)),
+    ("marrone", "no_crossing", "default"): Finding(
+        "measured: the same launch as adami's; a particle ends 0.00619 dx inside the step's "
+        "face after 300 steps (ghost pressure only, free slip)", CROSSED, (1e-3, 0.02)),
+    ("kajtar", "no_crossing", "default"): Finding(
+        "measured: 4 particles launched 0.333 dx off the left wall at 1.27 sqrt(gH), 55.8 deg "
+        "off the normal, cross the step's face by 0.0145 dx after 114 steps",
+        CROSSED, (2e-3, 0.03)),
+    ("monaghan", "no_crossing", "default"): Finding(
+        "measured: 12 particles at rest 0.305 dx above the floor; the r^-12 force that close "
+        "to the wall particles throws them past the relaxed 100 sqrt(gH) guard within "
+        "0.0004 s (diverged: speed): at 0.61 r0 (r0 = dx/2) Monaghan (1994)'s (r0/r)^12 "
+        "is 380",
+        r"^run diverged \(speed\) at t = \S+ s: \d+ particle\(s\) launched at .* from (\S+) dx",
+        (0.25, 0.4)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "
