@@ -204,3 +204,44 @@ def test_bad_fan_out_options_are_one_line_errors(tmp_path, capsys, argv, field):
     assert rc == 2
     err = capsys.readouterr().err.strip()
     assert field in err and "\n" not in err
+
+
+def test_an_existing_scheduler_runs_the_study(tmp_path):
+    """--scheduler ADDRESS: the runs go to a cluster that is already up (here a local one
+    started by the test, loopback only), the same study as serially."""
+    from distributed import LocalCluster
+    config = dict(resolution=8, t_end=0.05, dt_out=0.05, threads=1)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        compare("hydrostatic", ["mirror"], tmp_path / "remote",
+                scheduler=cluster.scheduler_address, **config)
+    compare("hydrostatic", ["mirror"], tmp_path / "serial", **config)
+    with xr.open_dataset(tmp_path / "remote" / "study.nc") as a, \
+            xr.open_dataset(tmp_path / "serial" / "study.nc") as b:
+        for name in a.data_vars:
+            if name not in CLOCK:
+                xr.testing.assert_identical(a[name], b[name])
+
+
+def test_a_signal_stops_a_cluster_study_and_resume_finishes_it(tmp_path):
+    """SIGTERM to ``compare --workers 2``: the runs are cancelled, the cluster closed, exit
+    143, no study.nc; the cut-off run's file keeps what it flushed and ``--resume``
+    finishes the study, that run equal to one never interrupted."""
+    import signal
+    import subprocess
+    import sys
+    from test_stream import RUN, T_END, assert_same_run, stop_after
+    out = tmp_path / "study"
+    argv = ["compare", "dambreak", "--schemes", "liu-shao,mirror", "--workers", "2",
+            "--resolution", "10", "--threads", "1", "--t-end", T_END, "--out", str(out)]
+    proc = subprocess.Popen([sys.executable, "-m", "sphbc.cli", *argv], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    _, _, stderr = stop_after(proc, out / "dambreak-liu-shao.nc", 3, signal.SIGTERM)
+    assert proc.returncode == 143, stderr
+    assert "study interrupted" in stderr
+    assert not (out / "study.nc").exists()
+    assert cli.main([*argv, "--resume"]) == 0
+    ref = tmp_path / "ref.nc"
+    assert cli.main(["run", *RUN, "--t-end", T_END, "--out", str(ref)]) == 0
+    assert_same_run(ref, out / "dambreak-liu-shao.nc")
+    assert not list(out.glob("*.done"))  # the fan-out's marks are cleaned up
