@@ -74,6 +74,7 @@ moves the P1 onset to t* 3.263, outside the +-0.25 of the onset test (e = 1: wit
 So e = 1 stays the default (README findings).
 """
 import numpy as np
+from numba import njit
 
 from sphbc.errors import ConfigError
 from sphbc.geometry import CONVEX, frame
@@ -82,6 +83,64 @@ from sphbc.particles import ParticleSet
 from sphbc.registry import hookimpl
 
 WALL_IMAGE, CORNER_IMAGE = 1, 2
+
+
+@njit(cache=True)
+def _select(x, y, segs, corners, reach, k, i):
+    """Whether fluid particle i has an image in wall k (k < len(segs): segment k; else
+    corner k - len(segs)), and its distance from the wall line (0 for a corner)."""
+    if k < segs.shape[0]:
+        ax, ay, tx, ty, nx, ny, length = segs[k]
+        d = (x[i] - ax) * nx + (y[i] - ay) * ny
+        s = (x[i] - ax) * tx + (y[i] - ay) * ty
+        return (d >= 0.0) and (d < reach) and (s >= 0.0) and (s <= length), d
+    cx, cy, n1x, n1y, n2x, n2y = corners[k - segs.shape[0]]
+    d1 = (x[i] - cx) * n1x + (y[i] - cy) * n1y
+    d2 = (x[i] - cx) * n2x + (y[i] - cy) * n2y
+    return (d1 >= 0.0) and (d1 < reach) and (d2 >= 0.0) and (d2 < reach), 0.0
+
+
+@njit(cache=True)
+def mirror_images(x, y, u, v, segs, corners, reach, no_slip):
+    """The images of :meth:`MirrorGhosts.sphbc_boundary_update` in one pass per wall:
+    (x, y, u, v, source index, kind), wall by wall in order, particles in index order --
+    the same values, in the same order, as the numpy version (``_images_numpy``)."""
+    n, walls = x.shape[0], segs.shape[0] + corners.shape[0]
+    count = 0
+    for k in range(walls):
+        for i in range(n):
+            if _select(x, y, segs, corners, reach, k, i)[0]:
+                count += 1
+    gx, gy = np.empty(count), np.empty(count)
+    gu, gv = np.empty(count), np.empty(count)
+    src, kind = np.empty(count, np.int64), np.empty(count, np.int8)
+    j = 0
+    for k in range(walls):
+        for i in range(n):
+            hit, d = _select(x, y, segs, corners, reach, k, i)
+            if not hit:
+                continue
+            src[j] = i
+            if k < segs.shape[0]:
+                nx, ny = segs[k, 4], segs[k, 5]
+                gx[j] = x[i] - 2.0 * d * nx
+                gy[j] = y[i] - 2.0 * d * ny
+                un = u[i] * nx + v[i] * ny
+                ut, vt = u[i] - un * nx, v[i] - un * ny
+                if no_slip:
+                    ut, vt = -ut, -vt
+                gu[j] = ut - 1.0 * un * nx
+                gv[j] = vt - 1.0 * un * ny
+                kind[j] = WALL_IMAGE
+            else:
+                cx, cy = corners[k - segs.shape[0], 0], corners[k - segs.shape[0], 1]
+                gx[j] = 2.0 * cx - x[i]
+                gy[j] = 2.0 * cy - y[i]
+                gu[j] = -u[i]
+                gv[j] = -v[i]
+                kind[j] = CORNER_IMAGE
+            j += 1
+    return gx, gy, gu, gv, src, kind
 
 
 class MirrorGhosts:
@@ -113,9 +172,21 @@ class MirrorGhosts:
                         "-- use liu-shao or monaghan")
                 if kind != 0:
                     self.corners.append((point, n_in, n_out))
+        self._segs = np.array([[a[0], a[1], t[0], t[1], n[0], n[1], length]
+                               for a, t, n, length in self.segments], np.float64).reshape(-1, 7)
+        self._corners = np.array([[c[0], c[1], n1[0], n1[1], n2[0], n2[1]]
+                                  for c, n1, n2 in self.corners], np.float64).reshape(-1, 6)
 
     @hookimpl
     def sphbc_boundary_update(self, sim):
+        f = sim.fluid
+        gx, gy, gu, gv, src, kind = mirror_images(f.x, f.y, f.u, f.v, self._segs, self._corners,
+                                                  sim.support, self.slip == "no-slip")
+        self._set_images(f, gx, gy, gu, gv, src, kind)
+
+    def _images_numpy(self, sim):
+        """The images as numpy computes them wall by wall: the plain version that
+        :func:`mirror_images` reproduces (tests/test_mirror.py)."""
         f = sim.fluid
         reach = sim.support
         parts = []
@@ -137,15 +208,19 @@ class MirrorGhosts:
                 parts.append((2.0 * c[0] - f.x[sel], 2.0 * c[1] - f.y[sel], -f.u[sel], -f.v[sel],
                               sel, CORNER_IMAGE))
         if not parts:
+            return tuple(np.empty(0) for _ in range(4)) + (np.empty(0, np.int64),
+                                                           np.empty(0, np.int8))
+        return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
+                np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
+                np.concatenate([p[4] for p in parts]),
+                np.concatenate([np.full(p[4].size, p[5], np.int8) for p in parts]))
+
+    def _set_images(self, f, gx, gy, gu, gv, src, kind):
+        if not src.size:
             self.images = ParticleSet.empty()
             return
-        src = np.concatenate([p[4] for p in parts])
-        self.images = ParticleSet(
-            np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
-            np.concatenate([p[2] for p in parts]), np.concatenate([p[3] for p in parts]),
-            f.rho[src], f.p[src], f.m[src], id=f.id[src],
-            kind=np.concatenate([np.full(p[4].size, p[5], np.int8) for p in parts]),
-            alpha_factor=self.viscosity_factor)
+        self.images = ParticleSet(gx, gy, gu, gv, f.rho[src], f.p[src], f.m[src], id=f.id[src],
+                                  kind=kind, alpha_factor=self.viscosity_factor)
         if self.continuity_velocity == "wall":
             self.images.uc = np.zeros(self.images.n)
             self.images.vc = self.images.uc

@@ -64,7 +64,8 @@ FINDINGS = {
     ("liu-shao", "still_water", "default"): Finding(
         "measured RMS 4.98 % at H/dx 10 (> 3 %), 2.62 % at H/dx 20 (t* = 5): the repulsion "
         "(coef 0.01) holds the first row about 1.2 dx off every wall, a large part of the "
-        "depth at H/dx 10", RMS, (3.5, 6.5)),
+        "depth at H/dx 10; not the t = 0 kick: with scheme.startup_tstar = 0.5 it is 4.79 % "
+        "/ 2.15 %", RMS, (3.5, 6.5)),
     ("kajtar", "still_water", "default"): Finding(
         "measured RMS 6.45 % at H/dx 10, 3.77 % at H/dx 20 (> 3 %, t* = 5): no wall "
         "pressure, the boundary force holds the fluid ~1.2 dx off the wall", RMS, (4.5, 8.5)),
