@@ -24,6 +24,7 @@ import signal
 import sys
 import threading
 import uuid
+import warnings
 from dataclasses import dataclass
 
 
@@ -131,14 +132,22 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                           "distributed.worker.daemon": False}):
         try:
             if scheduler is None:
-                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       host="127.0.0.1", dashboard_address=None,
-                                       memory_limit=0, silence_logs=logging.ERROR)
+                with warnings.catch_warnings():  # another cluster on this machine: any port
+                    warnings.filterwarnings("ignore", message="Port .* is already in use")
+                    cluster = LocalCluster(n_workers=workers, threads_per_worker=1,
+                                           processes=True, host="127.0.0.1",
+                                           dashboard_address=None, memory_limit=0,
+                                           silence_logs=logging.CRITICAL)
                 client = Client(cluster)
             else:
                 client = Client(scheduler, timeout=CONNECT_TIMEOUT)
         except OSError as exc:
             raise ConfigError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+        except RuntimeError as exc:  # e.g. "Nanny failed to start."
+            raise ConfigError(
+                f"--workers {workers}: the local cluster did not start ({exc}); from a Python "
+                "script, call under `if __name__ == \"__main__\":` (the worker processes are "
+                "spawned and import the main module)") from None
         try:
             token = uuid.uuid4().hex
             futures = [client.submit(run_one, c, threads, f"{token}-{i}",

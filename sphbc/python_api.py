@@ -126,7 +126,9 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
     study folder (None: a temporary one); ``workers`` N runs them on a local dask cluster of
     N processes, ``scheduler`` on an existing one (``threads``: each run's numba threads);
     ``ensemble`` M runs M members per scheme (``perturb`` dx, ``seed``: ``sphbc compare
-    --ensemble``), ``metrics`` then has a row per scheme and member.
+    --ensemble``), ``metrics`` then has a row per scheme and member.  With ``workers`` or
+    ``scheduler``, a script must make the call under ``if __name__ == "__main__":`` (the
+    workers are spawned processes that import the main module).
     """
     import numba
     import pandas as pd

@@ -245,3 +245,21 @@ def test_a_signal_stops_a_cluster_study_and_resume_finishes_it(tmp_path):
     assert cli.main(["run", *RUN, "--t-end", T_END, "--out", str(ref)]) == 0
     assert_same_run(ref, out / "dambreak-liu-shao.nc")
     assert not list(out.glob("*.done"))  # the fan-out's marks are cleaned up
+
+
+def test_a_script_without_a_main_guard_gets_one_line(tmp_path):
+    """Spawned workers import the main module: a script calling compare(workers=...) at
+    module level cannot start them, and is told how to fix it in one line."""
+    import subprocess
+    import sys
+    script = tmp_path / "no_guard.py"
+    script.write_text("import sphbc\n"
+                      "try:\n"
+                      "    sphbc.compare('hydrostatic', schemes='mirror', resolution=8, "
+                      "t_end=0.02, workers=1, progress=False)\n"
+                      "except sphbc.SphbcError as exc:\n"
+                      "    print('error:', exc)\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          timeout=120, cwd=tmp_path)
+    lines = [ln for ln in done.stdout.splitlines() if ln.startswith("error:")]
+    assert lines and all("__main__" in ln for ln in lines), done.stdout + done.stderr
