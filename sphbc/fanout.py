@@ -127,9 +127,14 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
         raise ConfigError(f"workers = {workers}: must be >= 1")
     threads = 1 if threads is None else threads
     cluster = None
-    # a run that kills its worker is reported, not retried on the next worker
+    # a run that kills its worker is reported, not retried on the next worker; the local
+    # workers start without the nanny's MALLOC_TRIM_THRESHOLD_ (it turns off glibc's
+    # adaptive mmap threshold: every large temporary array is then mapped and unmapped,
+    # and a dam break at H/dx 40 runs 1.7x slower, studies/RESULTS.md) and without its
+    # OMP_NUM_THREADS = 1 (numba sets each run's threads)
     with dask.config.set({"distributed.scheduler.allowed-failures": 0,
-                          "distributed.worker.daemon": False}):
+                          "distributed.worker.daemon": False,
+                          "distributed.nanny.pre-spawn-environ": NANNY_ENVIRON}):
         try:
             if scheduler is None:
                 with warnings.catch_warnings():  # another cluster on this machine: any port
@@ -188,6 +193,7 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
 
 
 CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
+NANNY_ENVIRON = {"MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
 
 
 class _term_as_interrupt:

@@ -263,3 +263,22 @@ def test_a_script_without_a_main_guard_gets_one_line(tmp_path):
                           timeout=120, cwd=tmp_path)
     lines = [ln for ln in done.stdout.splitlines() if ln.startswith("error:")]
     assert lines and all("__main__" in ln for ln in lines), done.stdout + done.stderr
+
+
+def _worker_environ():
+    import os
+    return {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")}
+
+
+def test_local_workers_start_without_the_nannys_malloc_trim_threshold():
+    """dask's nanny sets MALLOC_TRIM_THRESHOLD_ for its workers, which makes every large
+    temporary array an mmap/munmap (a dam break 1.7x slower); sphbc's local cluster starts
+    its workers without it (and without OMP_NUM_THREADS = 1)."""
+    import dask
+    from distributed import Client, LocalCluster
+    from sphbc.fanout import NANNY_ENVIRON
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": NANNY_ENVIRON}), \
+            LocalCluster(n_workers=1, processes=True, host="127.0.0.1",
+                         dashboard_address=None) as cluster, Client(cluster) as client:
+        env = client.submit(_worker_environ, pure=False).result()
+    assert env == {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": None}
