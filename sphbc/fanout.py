@@ -167,8 +167,9 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                         try:
                             outcome = future.result()
                         except Exception as exc:  # KilledWorker: the process died
-                            outcome = Outcome(None, failed=f"{type(exc).__name__}: the run's "
-                                              "worker process died")
+                            why = ("the run's worker process died"
+                                   if type(exc).__name__ == "KilledWorker" else str(exc))
+                            outcome = Outcome(None, failed=f"{type(exc).__name__}: {why}")
                         outcomes[i] = _label(outcome, labels[i])
                         bar.update()
                         if outcome.signal:
