@@ -20,6 +20,7 @@ SIGTERM (serial), or a Ctrl-C in this process, stops the fan-out: nothing more s
 """
 import logging
 import os
+from contextlib import contextmanager
 import signal
 import sys
 import threading
@@ -119,7 +120,7 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
     from .errors import ConfigError
     try:
         import dask
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, as_completed
     except ImportError:
         raise ConfigError("--workers/--scheduler need dask.distributed: pip install "
                           "distributed") from None
@@ -127,22 +128,11 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
         raise ConfigError(f"workers = {workers}: must be >= 1")
     threads = 1 if threads is None else threads
     cluster = None
-    # a run that kills its worker is reported, not retried on the next worker; the local
-    # workers start without the nanny's MALLOC_TRIM_THRESHOLD_ (it turns off glibc's
-    # adaptive mmap threshold: every large temporary array is then mapped and unmapped,
-    # and a dam break at H/dx 40 runs 1.7x slower, studies/RESULTS.md) and without its
-    # OMP_NUM_THREADS = 1 (numba sets each run's threads)
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0,
-                          "distributed.worker.daemon": False,
-                          "distributed.nanny.pre-spawn-environ": NANNY_ENVIRON}):
+    # a run that kills its worker is reported, not retried on the next worker
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), _worker_environ():
         try:
             if scheduler is None:
-                with warnings.catch_warnings():  # another cluster on this machine: any port
-                    warnings.filterwarnings("ignore", message="Port .* is already in use")
-                    cluster = LocalCluster(n_workers=workers, threads_per_worker=1,
-                                           processes=True, host="127.0.0.1",
-                                           dashboard_address=None, memory_limit=0,
-                                           silence_logs=logging.CRITICAL)
+                cluster = local_cluster(workers)
                 client = Client(cluster)
             else:
                 client = Client(scheduler, timeout=CONNECT_TIMEOUT)
@@ -194,7 +184,38 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
 
 
 CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
+# dask's nanny sets MALLOC_TRIM_THRESHOLD_ and OMP_NUM_THREADS = 1 in its workers (and in
+# the process that starts them); the first turns off glibc's adaptive mmap threshold, so
+# every large temporary array is mapped and unmapped again (a dam break at H/dx 40 ran
+# 1.7x slower, studies/RESULTS.md), the second is numba's business (each run sets it)
 NANNY_ENVIRON = {"MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
+UNSET_IN_WORKERS = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")
+
+
+@contextmanager
+def _worker_environ():
+    """The nanny's environment for our workers: ``NANNY_ENVIRON``, and ``UNSET_IN_WORKERS``
+    out of this process's environment (which spawned workers inherit) while the fan-out
+    runs, put back after."""
+    import dask
+    saved = {k: os.environ.pop(k) for k in UNSET_IN_WORKERS if k in os.environ}
+    try:
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": NANNY_ENVIRON,
+                              "distributed.worker.daemon": False}):
+            yield
+    finally:
+        os.environ.update(saved)
+
+
+def local_cluster(workers):
+    """A :class:`distributed.LocalCluster` of ``workers`` processes for the runs: loopback
+    only, one task thread each, no memory limit, quiet (call inside ``_worker_environ``)."""
+    from distributed import LocalCluster
+    with warnings.catch_warnings():  # another cluster on this machine: any free port
+        warnings.filterwarnings("ignore", message="Port .* is already in use")
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            host="127.0.0.1", dashboard_address=None, memory_limit=0,
+                            silence_logs=logging.CRITICAL)
 
 
 class _term_as_interrupt:

@@ -209,10 +209,9 @@ def test_bad_fan_out_options_are_one_line_errors(tmp_path, capsys, argv, field):
 def test_an_existing_scheduler_runs_the_study(tmp_path):
     """--scheduler ADDRESS: the runs go to a cluster that is already up (here a local one
     started by the test, loopback only), the same study as serially."""
-    from distributed import LocalCluster
+    from sphbc.fanout import _worker_environ, local_cluster
     config = dict(resolution=8, t_end=0.05, dt_out=0.05, threads=1)
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster:
+    with _worker_environ(), local_cluster(1) as cluster:
         compare("hydrostatic", ["mirror"], tmp_path / "remote",
                 scheduler=cluster.scheduler_address, **config)
     compare("hydrostatic", ["mirror"], tmp_path / "serial", **config)
@@ -265,20 +264,22 @@ def test_a_script_without_a_main_guard_gets_one_line(tmp_path):
     assert lines and all("__main__" in ln for ln in lines), done.stdout + done.stderr
 
 
-def _worker_environ():
+def _worker_environ_of_a_worker():
     import os
     return {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")}
 
 
-def test_local_workers_start_without_the_nannys_malloc_trim_threshold():
-    """dask's nanny sets MALLOC_TRIM_THRESHOLD_ for its workers, which makes every large
-    temporary array an mmap/munmap (a dam break 1.7x slower); sphbc's local cluster starts
-    its workers without it (and without OMP_NUM_THREADS = 1)."""
-    import dask
-    from distributed import Client, LocalCluster
-    from sphbc.fanout import NANNY_ENVIRON
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": NANNY_ENVIRON}), \
-            LocalCluster(n_workers=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None) as cluster, Client(cluster) as client:
-        env = client.submit(_worker_environ, pure=False).result()
+def test_local_workers_start_without_the_nannys_malloc_trim_threshold(monkeypatch):
+    """dask's nanny sets MALLOC_TRIM_THRESHOLD_ for its workers (and in the process that
+    starts them, so a cluster started before leaves it behind), which makes every large
+    temporary array an mmap/munmap (a dam break 1.7x slower); the fan-out's workers start
+    without it and without OMP_NUM_THREADS = 1, and this process gets its own back."""
+    import os
+    from distributed import Client
+    from sphbc.fanout import _worker_environ, local_cluster
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")  # as a default cluster leaves it
+    with _worker_environ():
+        with local_cluster(1) as cluster, Client(cluster) as client:
+            env = client.submit(_worker_environ_of_a_worker, pure=False).result()
     assert env == {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": None}
+    assert os.environ["MALLOC_TRIM_THRESHOLD_"] == "65536"
