@@ -365,10 +365,10 @@ FINDINGS = {
         "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the front reaches the "
         "wall (studies/RESULTS.md, Findings)", ONSET, (2.74, 2.85)),
     ("onset", "adami"): Finding(
-        "measured t* = 2.940 at H/dx = 20 (2.806 at 40, 3.021 at 80): the no-slip wall's "
-        "viscous term brakes the thin surge tip along the floor; free slip (no wall "
-        "viscosity, TrixiParticles' setting) reaches P1 at 2.523 at H/dx 40 "
-        "(studies/RESULTS.md)", ONSET, (2.74, 3.05)),
+        "measured t* = 2.786 at H/dx = 20 (2.721 at 40, 2.693 at 80; 2.940 / 2.806 / 3.021 "
+        "with pressure_offset 0): the no-slip wall's viscous term brakes the thin surge tip "
+        "along the floor; free slip (no wall viscosity, TrixiParticles' setting) reaches P1 "
+        "at 2.523 at H/dx 40 (studies/RESULTS.md)", ONSET, (2.74, 3.05)),
     ("stays", "mdbc"): Finding(
         "measured: 1 particle behind a wall at t = 0.9 s (H/dx = 20; 1 at H/dx 40, in a thin "
         "film creeping 0.15 dx through the right wall at 0.14 m/s and back out; "
