@@ -86,59 +86,65 @@ WALL_IMAGE, CORNER_IMAGE = 1, 2
 
 
 @njit(cache=True)
-def _select(x, y, segs, corners, reach, k, i):
-    """Whether fluid particle i has an image in wall k (k < len(segs): segment k; else
-    corner k - len(segs)), and its distance from the wall line (0 for a corner)."""
-    if k < segs.shape[0]:
-        ax, ay, tx, ty, nx, ny, length = segs[k]
-        d = (x[i] - ax) * nx + (y[i] - ay) * ny
-        s = (x[i] - ax) * tx + (y[i] - ay) * ty
-        return (d >= 0.0) and (d < reach) and (s >= 0.0) and (s <= length), d
-    cx, cy, n1x, n1y, n2x, n2y = corners[k - segs.shape[0]]
-    d1 = (x[i] - cx) * n1x + (y[i] - cy) * n1y
-    d2 = (x[i] - cx) * n2x + (y[i] - cy) * n2y
-    return (d1 >= 0.0) and (d1 < reach) and (d2 >= 0.0) and (d2 < reach), 0.0
-
-
-@njit(cache=True)
 def mirror_images(x, y, u, v, segs, corners, reach, no_slip):
     """The images of :meth:`MirrorGhosts.sphbc_boundary_update` in one pass per wall:
     (x, y, u, v, source index, kind), wall by wall in order, particles in index order --
     the same values, in the same order, as the numpy version (``_images_numpy``)."""
-    n, walls = x.shape[0], segs.shape[0] + corners.shape[0]
+    n, ns, nc = x.shape[0], segs.shape[0], corners.shape[0]
+    hit = np.zeros((ns + nc, n), np.bool_)
+    dist = np.empty((ns, n))
     count = 0
-    for k in range(walls):
+    for k in range(ns):
+        ax, ay, tx, ty = segs[k, 0], segs[k, 1], segs[k, 2], segs[k, 3]
+        nx, ny, length = segs[k, 4], segs[k, 5], segs[k, 6]
         for i in range(n):
-            if _select(x, y, segs, corners, reach, k, i)[0]:
+            d = (x[i] - ax) * nx + (y[i] - ay) * ny
+            s = (x[i] - ax) * tx + (y[i] - ay) * ty
+            if d >= 0.0 and d < reach and s >= 0.0 and s <= length:
+                hit[k, i] = True
+                dist[k, i] = d
+                count += 1
+    for c in range(nc):
+        cx, cy, n1x, n1y = corners[c, 0], corners[c, 1], corners[c, 2], corners[c, 3]
+        n2x, n2y = corners[c, 4], corners[c, 5]
+        for i in range(n):
+            d1 = (x[i] - cx) * n1x + (y[i] - cy) * n1y
+            d2 = (x[i] - cx) * n2x + (y[i] - cy) * n2y
+            if d1 >= 0.0 and d1 < reach and d2 >= 0.0 and d2 < reach:
+                hit[ns + c, i] = True
                 count += 1
     gx, gy = np.empty(count), np.empty(count)
     gu, gv = np.empty(count), np.empty(count)
     src, kind = np.empty(count, np.int64), np.empty(count, np.int8)
     j = 0
-    for k in range(walls):
+    for k in range(ns):
+        nx, ny = segs[k, 4], segs[k, 5]
         for i in range(n):
-            hit, d = _select(x, y, segs, corners, reach, k, i)
-            if not hit:
+            if not hit[k, i]:
+                continue
+            d = dist[k, i]
+            src[j] = i
+            gx[j] = x[i] - 2.0 * d * nx
+            gy[j] = y[i] - 2.0 * d * ny
+            un = u[i] * nx + v[i] * ny
+            ut, vt = u[i] - un * nx, v[i] - un * ny
+            if no_slip:
+                ut, vt = -ut, -vt
+            gu[j] = ut - 1.0 * un * nx
+            gv[j] = vt - 1.0 * un * ny
+            kind[j] = WALL_IMAGE
+            j += 1
+    for c in range(nc):
+        cx, cy = corners[c, 0], corners[c, 1]
+        for i in range(n):
+            if not hit[ns + c, i]:
                 continue
             src[j] = i
-            if k < segs.shape[0]:
-                nx, ny = segs[k, 4], segs[k, 5]
-                gx[j] = x[i] - 2.0 * d * nx
-                gy[j] = y[i] - 2.0 * d * ny
-                un = u[i] * nx + v[i] * ny
-                ut, vt = u[i] - un * nx, v[i] - un * ny
-                if no_slip:
-                    ut, vt = -ut, -vt
-                gu[j] = ut - 1.0 * un * nx
-                gv[j] = vt - 1.0 * un * ny
-                kind[j] = WALL_IMAGE
-            else:
-                cx, cy = corners[k - segs.shape[0], 0], corners[k - segs.shape[0], 1]
-                gx[j] = 2.0 * cx - x[i]
-                gy[j] = 2.0 * cy - y[i]
-                gu[j] = -u[i]
-                gv[j] = -v[i]
-                kind[j] = CORNER_IMAGE
+            gx[j] = 2.0 * cx - x[i]
+            gy[j] = 2.0 * cy - y[i]
+            gu[j] = -u[i]
+            gv[j] = -v[i]
+            kind[j] = CORNER_IMAGE
             j += 1
     return gx, gy, gu, gv, src, kind
 

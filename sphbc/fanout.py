@@ -190,6 +190,10 @@ CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
 # 1.7x slower, studies/RESULTS.md), the second is numba's business (each run sets it)
 NANNY_ENVIRON = {"MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
 UNSET_IN_WORKERS = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")
+# a worker's statistical profiler samples the run's thread every 10 ms and its event loop
+# ticks every 20 ms, each time taking the GIL from the run: off, and once a second
+QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.tick.interval": "1s"}
 
 
 @contextmanager
@@ -201,7 +205,7 @@ def _worker_environ():
     saved = {k: os.environ.pop(k) for k in UNSET_IN_WORKERS if k in os.environ}
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": NANNY_ENVIRON,
-                              "distributed.worker.daemon": False}):
+                              "distributed.worker.daemon": False, **QUIET_WORKERS}):
             yield
     finally:
         os.environ.update(saved)

@@ -85,7 +85,7 @@ def figure(out_dir, resolution):
     for ref, style, label in (("buchner2002_P1.csv", dict(ls="", marker=".", ms=3, color="k"),
                                "Buchner 2002 (exp.)"),
                               (M.TRIXIPARTICLES_P1.get(resolution),
-                               dict(lw=0.8, color="tab:brown"),
+                               dict(lw=0.9, color="k", ls="--"),
                                f"TrixiParticles WCSPH, H/dx {resolution}")):
         path = M.reference_path(ref) if ref else None
         if path is not None:

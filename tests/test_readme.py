@@ -16,7 +16,8 @@ from sphbc import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
-SETUP = ('pip install -e ".[test]" && sphbc compare dambreak --schemes monaghan,liu-shao,mirror',
+SETUP = ('pip install -e ".[test]" && sphbc compare dambreak --schemes monaghan,liu-shao,mirror '
+         '--workers 3',
          "python -m pytest -q")
 SKIP = {"synopsis": re.compile(r"\[|\b(CASE|FILE|DIR|NAME|HOST)\b|my_case\.toml"),
         "the test command": re.compile(r"python -m pytest"),
