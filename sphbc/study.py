@@ -17,6 +17,7 @@ import xarray as xr
 
 from . import metrics as M
 
+ENSEMBLE_ATTRS = ("member", "seed", "perturb_dx")  # a member's own attributes
 PER_RUN_ATTRS = ("scheme_params", "scheme_provider", "status", "steps", "wall_time_s",
                  "threads", "history", "title")
 
@@ -101,9 +102,6 @@ def _combine_datasets(datasets):
     study = _concat({s: _concat(m, "member") for s, m in by_scheme.items()}, "scheme")
     study.attrs.update(ensemble=len(study["member"]), **ensemble_attrs)
     return study
-
-
-ENSEMBLE_ATTRS = ("member", "seed", "perturb_dx")
 
 
 def _concat(datasets, dim):
