@@ -35,9 +35,8 @@ code-to-code reference).
 pressure_offset)``, "to prevent penetration"): a constant added to p_w where fluid is in
 its support, in units of rho0 g H, so that the wall pushes a fluid particle whose own
 pressure is <= 0 (a thin film, the surge tip), which the paper's wall lets creep
-through.  Default 0.1 (0: the paper's wall): in the dam break at H/dx 40 no member of a
-3-member ensemble lets a particle out with it (2 of 3 do with 0), the still tank's error
-stays below 1 % (studies/RESULTS.md, "adami's pressure offset").
+through.  Default 0.1 (0: the paper's wall), chosen from the sweep in studies/RESULTS.md
+("adami's pressure offset").
 
 Choices the paper leaves open: the layers' count (enough to fill 2h: three at the
 default h = 1.3 dx), the un-weighted kernel sum of eq. 27 as printed (not a volume

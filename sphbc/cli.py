@@ -91,12 +91,7 @@ def cmd_compare(args):
     if unknown:
         raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
                          + ", ".join(sorted(catalogue)))
-    # serial in this process unless --workers (a local dask cluster) or --scheduler
-    if args.workers is not None and args.workers < 1:
-        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
-    if args.workers is not None and args.scheduler:
-        raise SphbcError("--workers and --scheduler: give one (a local cluster, or an "
-                         "existing scheduler's address)")
+    _check_fan_out(args)
     from .study import StudyInterrupted
     try:
         path, rows = compare(args.case, schemes, out, workers=args.workers,
@@ -122,10 +117,7 @@ def cmd_sweep(args):
     from .sweep import run_sweep
     if not os.path.exists(args.file):
         raise SphbcError(f"sweep file {args.file!r} does not exist")
-    if args.workers is not None and args.workers < 1:
-        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
-    if args.workers is not None and args.scheduler:
-        raise SphbcError("--workers and --scheduler: give one")
+    _check_fan_out(args)
     try:
         rows, path = run_sweep(args.file, args.out, workers=args.workers,
                                scheduler=args.scheduler, threads=args.threads,
@@ -161,13 +153,24 @@ RESOLUTION_HELP = "H/dx (default: the case file's, else 40)"
 
 
 def fan_out_arguments(parser):
-    """--workers / --scheduler / --threads of a command that runs many runs."""
+    """--workers / --scheduler / --threads of a command that runs many runs (serially in
+    this process unless --workers, a local dask cluster, or --scheduler)."""
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="run on a local dask cluster of N worker processes (default: "
                         "one after the other in this process)")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="run on an existing dask scheduler, e.g. tcp://host:8786 "
                         "(docs/cluster.md)")
+    parser.add_argument("--threads", type=int, default=None,
+                        help="numba threads per run (default: all cores serially, 1 per worker)")
+
+
+def _check_fan_out(args):
+    if args.workers is not None and args.workers < 1:
+        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
+    if args.workers is not None and args.scheduler:
+        raise SphbcError("--workers and --scheduler: give one (a local cluster, or an "
+                         "existing scheduler's address)")
 
 
 def build_parser():
@@ -205,8 +208,6 @@ def build_parser():
     cmp_.add_argument("--out", default=None, help="output folder (default compare-<case>)")
     cmp_.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y")
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    cmp_.add_argument("--threads", type=int, default=None,
-                      help="numba threads per run (default: all cores serially, 1 per worker)")
     cmp_.add_argument("--resume", action="store_true",
                       help="keep the runs in --out that finished with the same configuration, "
                       "resume the cut-off ones, run the missing ones")
@@ -222,8 +223,6 @@ def build_parser():
     sweep.add_argument("file", help="the sweep's TOML file")
     sweep.add_argument("--out", default=None, help="output folder (default sweep-<file stem>)")
     fan_out_arguments(sweep)
-    sweep.add_argument("--threads", type=int, default=None,
-                       help="numba threads per run (default: all cores serially, 1 per worker)")
     sweep.add_argument("--resume", action="store_true",
                        help="keep the points that finished with the same configuration, "
                        "resume the cut-off ones, run the missing ones")

@@ -20,12 +20,12 @@ SIGTERM (serial), or a Ctrl-C in this process, stops the fan-out: nothing more s
 """
 import logging
 import os
-from contextlib import contextmanager
 import signal
 import sys
 import threading
 import uuid
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 
