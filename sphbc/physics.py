@@ -150,11 +150,11 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
 
 
 @njit(cache=True)
-def _gathered(order, x, y, u, v, uc, vc, rho, p, m):
-    """As :func:`_in_cell_order`, with a tenth row: the volume m / rho."""
-    n = order.shape[0]
-    out = np.empty((n, 10))
-    for s in range(n):
+def _gather(order, x, y, u, v, uc, vc, rho, p, m, out):
+    """Fill ``out`` (rows of at least ``order``'s length, ten columns) with the source set
+    gathered into its cell order: x, y, u, v, uc, vc, rho, p / rho^2 (once per particle
+    rather than per pair), m and the volume m / rho."""
+    for s in range(order.shape[0]):
         j = order[s]
         out[s, 0] = x[j]
         out[s, 1] = y[j]
@@ -166,7 +166,6 @@ def _gathered(order, x, y, u, v, uc, vc, rho, p, m):
         out[s, 7] = p[j] / (rho[j] * rho[j])
         out[s, 8] = m[j]
         out[s, 9] = m[j] / rho[j]
-    return out
 
 
 @njit(cache=True, inline="always")
@@ -284,7 +283,7 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
 def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentry,
                        vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vorder, vstart, vindex,
                        h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta,
-                       delta_hydrostatic, wall_pushes_only, drho, ax, ay):
+                       delta_hydrostatic, wall_pushes_only, drho, ax, ay, work):
     """:func:`fluid_rates` over Verlet lists (:class:`sphbc.verlet.PairLists`): the same
     pair terms, each list entry checked against r < 2h; fluid-fluid pairs evaluated once
     (:func:`_fluid_pairs`).  Fluid particle ``order[k]`` owns the half-list entries
@@ -292,13 +291,16 @@ def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentr
     ``tentry[tstart[k]:tstart[k + 1]]`` where it is the partner, and the virtual entries
     ``vindex[vstart[k]:vstart[k + 1]]`` (positions in ``vorder``).  Each particle adds
     its own pairs, then its partners' shares in entry order, then the virtual set: the
-    order depends on the lists, never on the threads."""
+    order depends on the lists, never on the threads.
+
+    ``work``: the buffers (fs, vs, own, share) of :meth:`sphbc.verlet.PairLists.work`,
+    kept by the lists so that no evaluation allocates (at H/dx 320 the pair shares are
+    70 MB, which a fresh allocation would fault into memory page by page every time)."""
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
-    fs = _gathered(order, x, y, u, v, u, v, rho, p, m)
-    vs = _gathered(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm)
+    fs, vs, own, share = work
+    _gather(order, x, y, u, v, u, v, rho, p, m, fs)
+    _gather(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vs)
     n = x.shape[0]
-    own = np.empty((n, 3))
-    share = np.empty((index.shape[0], 3))
     _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share)
     for k in prange(n):
         i = order[k]

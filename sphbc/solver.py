@@ -138,7 +138,8 @@ class Simulation:
                            self.h, self.kernel_id, self.c0, self.rho0, self.g, n["alpha"],
                            n["alpha"] * vs.alpha_factor, n["nu"],
                            n["delta"], n["delta_hydrostatic"],
-                           n["negative_pressure"] == "clip-wall", drho, ax, ay)
+                           n["negative_pressure"] == "clip-wall", drho, ax, ay,
+                           pl.work(vs.n))
         self.hook.sphbc_boundary_forces(sim=self, ax=ax, ay=ay)
         ay -= self.g
         return drho, ax, ay

@@ -64,6 +64,23 @@ class PairLists:
         self.virtual_rebuilds = 0
         self.fx_ref = None
         self.vx_ref = None
+        self._work = {}
+
+    def _buffer(self, name, rows, cols, exact=False):
+        """A kept float64 array of at least ``rows`` rows (exactly, with ``exact``), made
+        anew only when it is too small, by a quarter more than asked."""
+        a = self._work.get(name)
+        if a is None or a.shape[0] < rows or (exact and a.shape[0] != rows):
+            a = self._work[name] = np.empty((rows if exact else rows + rows // 4, cols))
+        return a
+
+    def work(self, n_virtual):
+        """The buffers of :func:`sphbc.physics.fluid_rates_listed` for the current lists:
+        the fluid and virtual sets gathered (ten columns), own sums and pair shares."""
+        n = self.start.shape[0] - 1
+        return (self._buffer("fs", n, 10, exact=True), self._buffer("vs", n_virtual, 10),
+                self._buffer("own", n, 3, exact=True),
+                self._buffer("share", self.index.shape[0], 3))
 
     def reset(self):
         """Forget the lists: the next :meth:`update` builds both."""

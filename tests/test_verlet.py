@@ -25,7 +25,7 @@ def listed(pl, fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, dh, wall_p
     fluid_rates_listed(x, y, u, v, rho, p, m, pl.order, pl.start, pl.index, pl.tstart,
                        pl.tentry, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, pl.vorder, pl.vstart,
                        pl.vindex, h, kernel_id, C0, RHO0, G, alpha, alpha_virtual, nu, delta,
-                       dh, wall_pushes_only, drho, ax, ay)
+                       dh, wall_pushes_only, drho, ax, ay, pl.work(vx.size))
     return drho, ax, ay
 
 
@@ -105,7 +105,7 @@ def test_every_stage_of_a_run_sums_like_a_fresh_search(monkeypatch, scheme, inte
                 vuc, vvc, vrho, vp, vm, vorder, vstart, vindex, *rest):
         inner(x, y, u, v, rho, p, m, order, start, index, tstart, tentry, vx, vy, vu, vv, vuc,
               vvc, vrho, vp, vm, vorder, vstart, vindex, *rest)
-        *params, drho, ax, ay = rest
+        *params, drho, ax, ay, _ = rest
         n = x.size
         ref = [np.empty(n) for _ in range(3)]
         h = params[0]
