@@ -10,7 +10,7 @@ from test_physics import C0, DX, G, RHO0, all_pairs_rates, kernels, random_fluid
 
 from sphbc import solver as solver_module
 from sphbc.api import prepare
-from sphbc.kernels import SUPPORT
+from sphbc.kernels import SUPPORT, WENDLAND
 from sphbc.neighbours import CellGrid
 from sphbc.physics import fluid_rates, fluid_rates_listed
 from sphbc.verlet import PairLists
@@ -67,6 +67,24 @@ def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, 
                            wall_pushes_only)
     for g_, w in zip(got, want):
         np.testing.assert_allclose(g_, w, rtol=0, atol=1e-10 * (np.abs(w).max() + 1e-300))
+
+
+@given(a=random_fluid(), b=random_fluid(), nva=st.integers(0, 40), nvb=st.integers(0, 40),
+       seed=st.integers(0, 2 ** 31))
+def test_kept_buffers_give_the_sums_of_fresh_ones(a, b, nva, nvb, seed):
+    """One PairLists evaluates two unrelated states in turn (other particle and pair counts,
+    other virtual sets): the second evaluation, on buffers kept from the first, gives the
+    same bits as a PairLists made for it alone."""
+    rng = np.random.default_rng(seed)
+    h = b[-1]
+    kept = PairLists(SUPPORT * h, 0.3 * h)
+    args = (h, WENDLAND, 0.1, 0.1, 1e-3, 0.1, True, True)
+    for fl, nv in ((a, nva), (b, nvb)):
+        vs = random_virtual(rng, fl[0], fl[1], h, nv)
+        got = listed(kept, fl[:7], vs, *args)
+    want = listed(PairLists(SUPPORT * h, 0.3 * h), b[:7], vs, *args)
+    for g_, w in zip(got, want):
+        assert np.array_equal(g_, w)
 
 
 def test_lists_rebuilt_past_half_the_skin():
