@@ -27,6 +27,7 @@ import numpy as np
 
 from .cases import G, RHO0
 from .eos import pressure_array
+from .fieldscan import REASONS, max_norm, state_problem
 from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
@@ -158,7 +159,7 @@ class Simulation:
     # ------------------------------------------------------------------- step
     def next_dt(self):
         f = self.fluid
-        vmax = float(np.sqrt((f.u ** 2 + f.v ** 2).max())) if f.n else 0.0
+        vmax = max_norm(f.u, f.v)
         dt = self.h / (self.c0 + vmax)
         if self.max_accel > 0.0:
             dt = min(dt, math.sqrt(self.h / self.max_accel))
@@ -235,7 +236,7 @@ class Simulation:
             f.v *= relax
         self._reinitialise_density()
         self._set_pressure()
-        self.max_accel = float(np.sqrt((ax ** 2 + ay ** 2).max())) if f.n else 0.0
+        self.max_accel = max_norm(ax, ay)
         self.last_dt = dt
         self.hook.sphbc_boundary_correct(sim=self)
         self.step_count += 1
@@ -288,14 +289,10 @@ class Simulation:
     def check_state(self):
         """Return None, or the divergence reason: nan, speed or density."""
         f = self.fluid
-        fields = (f.x, f.y, f.u, f.v, f.rho)
-        if not all(np.isfinite(a).all() for a in fields):
-            return "nan"
-        if f.n and np.sqrt((f.u ** 2 + f.v ** 2).max()) > self.numerics["max_speed_factor"] * self.v_ref:
-            return "speed"
-        if f.n and (np.abs(f.rho / self.rho0 - 1.0).max() > self.numerics["max_density_change"]):
-            return "density"
-        return None
+        code = state_problem(f.x, f.y, f.u, f.v, f.rho, self.rho0,
+                             self.numerics["max_speed_factor"] * self.v_ref,
+                             self.numerics["max_density_change"])
+        return REASONS.get(code)
 
     # -------------------------------------------------------------------- run
     def run(self, t_end, dt_out, progress=None, restore=None):
