@@ -31,15 +31,12 @@ def _float(v):
         return math.nan
 
 
-def table(out_dir, resolution):
+def stats_markdown(stats, intro, label="scheme"):
+    """The statistics rows (:func:`sphbc.ensemble.statistics`) as markdown: each metric's
+    mean +- std [min, max], then for each pair whether the members' ranges overlap."""
     from sphbc.ensemble import overlaps
-    with open(out_dir / "metrics.csv") as fh:
-        stats = [{k: (v if k == "scheme" else _float(v)) for k, v in r.items()}
-                 for r in csv.DictReader(fh)]
-    lines = [f"Dam break, H/dx {resolution}, {int(stats[0]['members'])} members per scheme "
-             "(initial positions moved by up to 0.05 dx; member 0 unperturbed): mean +- "
-             "standard deviation [min, max] over the completed members.", "",
-             "| scheme | completed / diverged | " + " | ".join(n for _, n in METRICS) + " |",
+    lines = [intro, "",
+             f"| {label} | completed / diverged | " + " | ".join(n for _, n in METRICS) + " |",
              "|---|---|" + "---|" * len(METRICS)]
     for s in stats:
         cells = []
@@ -50,17 +47,27 @@ def table(out_dir, resolution):
                          f"{mean:.3g} +- {std:.2g} [{lo:.3g}, {hi:.3g}]")
         lines.append(f"| {s['scheme']} | {int(s['completed'])} / {int(s['diverged'])} | "
                      + " | ".join(cells) + " |")
-    lines += ["", "Pairs of schemes: do the members' ranges overlap (\"apart\": the difference "
+    lines += ["", f"Pairs of {label}s: do the members' ranges overlap (\"apart\": the difference "
               "is beyond the spread)?", "",
-              "| schemes | " + " | ".join(n for k, n in METRICS if k in COMPARED) + " |",
+              f"| {label}s | " + " | ".join(n for k, n in METRICS if k in COMPARED) + " |",
               "|---|" + "---|" * len(COMPARED)]
     verdicts = {}
     for a, b, metric, verdict in overlaps(stats, list(COMPARED)):
         verdicts.setdefault((a, b), {})[metric] = verdict
     for (a, b), v in verdicts.items():
         lines.append(f"| {a} / {b} | " + " | ".join(v[m] for m in COMPARED) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def table(out_dir, resolution):
+    with open(out_dir / "metrics.csv") as fh:
+        stats = [{k: (v if k == "scheme" else _float(v)) for k, v in r.items()}
+                 for r in csv.DictReader(fh)]
+    intro = (f"Dam break, H/dx {resolution}, {int(stats[0]['members'])} members per scheme "
+             "(initial positions moved by up to 0.05 dx; member 0 unperturbed): mean +- "
+             "standard deviation [min, max] over the completed members.")
     target = HERE / "tables" / f"ensemble-{resolution}.md"
-    target.write_text("\n".join(lines) + "\n")
+    target.write_text(stats_markdown(stats, intro))
     print(target.read_text())
 
 
