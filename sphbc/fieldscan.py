@@ -2,8 +2,7 @@
 
 The time-step bound (largest speed and acceleration) and the divergence guard each read
 every particle once per step; as numpy expressions they cost a temporary array and a
-dispatch per operation (about 0.1 ms a step at H/dx 80, a few per cent of the step).  The
-loops below do the same float operations element by element (numba contracts no
+dispatch per operation (their gain is in studies/RESULTS.md, "Speed").  The loops below do the same float operations element by element (numba contracts no
 multiply-add), and a maximum does not depend on the order it is taken in, so they return
 the numpy expressions' values to the bit (tests/test_fieldscan.py).
 """
