@@ -130,8 +130,8 @@ def mirror_images(x, y, u, v, segs, corners, reach, no_slip):
             ut, vt = u[i] - un * nx, v[i] - un * ny
             if no_slip:
                 ut, vt = -ut, -vt
-            gu[j] = ut - 1.0 * un * nx
-            gv[j] = vt - 1.0 * un * ny
+            gu[j] = ut - un * nx  # the image: restitution 1
+            gv[j] = vt - un * ny
             kind[j] = WALL_IMAGE
             j += 1
     for c in range(nc):
