@@ -182,8 +182,26 @@ def _copy_fields(study_path, runs, fields, study):
                 at = (schemes.index(scheme),) if members is None else (
                     schemes.index(scheme), members.index(member))
                 where = np.searchsorted(times, ds["time"].values)
-                for k, t_index in enumerate(where):
-                    var[at + (t_index, slice(None))] = ds[name][k].values.astype(np.float32)
+                block = _source_block(ds[name])
+                for k0 in range(0, where.size, block):
+                    w = where[k0:k0 + block]
+                    values = ds[name][k0:k0 + w.size].values.astype(np.float32)
+                    # one write per run of consecutive study times (all of them, unless
+                    # the run lacks some of the study's times)
+                    breaks = np.flatnonzero(np.diff(w) != 1) + 1
+                    for a, b in zip(np.r_[0, breaks], np.r_[breaks, w.size]):
+                        var[at + (slice(w[a], w[b - 1] + 1), slice(None))] = values[a:b]
+
+
+def _source_block(field):
+    """Snapshots read at a time from a run's (time, particle) field: its chunk length
+    along time (the file keeps no chunk cache here, so reading less than a chunk would
+    decompress the whole chunk for every snapshot), else about CHUNK_BYTES' worth."""
+    from .stream import CHUNK_BYTES
+    chunks = field.encoding.get("chunksizes")
+    if chunks:
+        return max(1, int(chunks[0]))
+    return max(1, CHUNK_BYTES // (4 * max(field.shape[-1], 1)))
 
 
 def run_metrics(ds):
