@@ -262,6 +262,23 @@ def station_loads(stations, members, member_start, cx, cy, cnx, cny, ctx, cty, c
     return out
 
 
+@njit(cache=True)
+def wall_values(rho, wsum, rho0, u, v, nx, ny, corner, free_slip, gu, gv):
+    """rho0 where no fluid is in reach (kernel sum ``wsum`` 0); the velocity (gu, gv) from
+    the fluid's Shepard average (u, v): free slip reverses its part along the normal
+    (nx, ny), no slip (and a corner particle under both rules) the whole of it."""
+    for k in range(rho.shape[0]):
+        if wsum[k] <= 0.0:
+            rho[k] = rho0
+        if free_slip and not corner[k]:
+            un = u[k] * nx[k] + v[k] * ny[k]
+            gu[k] = u[k] - 2.0 * un * nx[k]
+            gv[k] = v[k] - 2.0 * un * ny[k]
+        else:
+            gu[k] = -u[k]
+            gv[k] = -v[k]
+
+
 class LiuShao:
     """Liu & Shao two-type virtual particles (one instance per run)."""
 
@@ -464,17 +481,11 @@ class LiuShao:
         if self.hydrostatic:
             p = p + np.where(wsum > 0.0, self.dp_hydro, 0.0)
             rho = density_array(p, sim.rho0, sim.c0, sim.gamma)
-        rho[wsum <= 0.0] = sim.rho0
-        if self.slip == "free-slip":
-            un = u * self.vnx + v * self.vny
-            gu, gv = u - 2.0 * un * self.vnx, v - 2.0 * un * self.vny
-            gu[self.vcorner] = -u[self.vcorner]
-            gv[self.vcorner] = -v[self.vcorner]
-        else:
-            gu, gv = -u, -v
         vs = self.virtual
         vs.rho, vs.p = np.ascontiguousarray(rho), np.ascontiguousarray(p)
-        vs.u, vs.v = np.ascontiguousarray(gu), np.ascontiguousarray(gv)
+        vs.u, vs.v = np.empty_like(u), np.empty_like(v)
+        wall_values(vs.rho, wsum, sim.rho0, u, v, self.vnx, self.vny, self.vcorner,
+                    self.slip == "free-slip", vs.u, vs.v)
         if self.continuity_velocity == "wall":
             vs.uc, vs.vc = self.zero, self.zero
         else:

@@ -31,17 +31,21 @@ MLS_MAX_GAIN = 2.0
 
 @njit(cache=True, parallel=True)
 def _interpolate(qx, qy, start, index, sx, sy, svol, fields, h, kernel_id, method,
-                 add_self, min_det, max_gain, out, wsum, used_mls):
+                 add_self, min_det, max_gain, out, wsum, used_mls, wbuf):
+    """The sums of :func:`interpolate`; ``wbuf`` (length start[-1] + len(qx)) keeps each
+    term's V_j W_aj from the first pass for the second (query a's at start[a] + a + k)."""
     nq = qx.shape[0]
     nf = fields.shape[0]
     for a in prange(nq):
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         n_terms = start[a + 1] - start[a] + (1 if add_self else 0)
+        at = start[a] + a
         for k in range(n_terms):
             j = index[start[a] + k] if k < start[a + 1] - start[a] else np.int64(a)
             rx = qx[a] - sx[j]
             ry = qy[a] - sy[j]
             w = kernel_w(np.sqrt(rx * rx + ry * ry), h, kernel_id) * svol[j]
+            wbuf[at + k] = w
             a00 += w
             a01 += w * rx / h
             a02 += w * ry / h
@@ -75,8 +79,7 @@ def _interpolate(qx, qy, start, index, sx, sy, svol, fields, h, kernel_id, metho
             j = index[start[a] + k] if k < start[a + 1] - start[a] else np.int64(a)
             rx = qx[a] - sx[j]
             ry = qy[a] - sy[j]
-            w = kernel_w(np.sqrt(rx * rx + ry * ry), h, kernel_id) * svol[j]
-            wm = w * (b0 + b1 * rx / h + b2 * ry / h)
+            wm = wbuf[at + k] * (b0 + b1 * rx / h + b2 * ry / h)
             gain += abs(wm)
             for f in range(nf):
                 out[f, a] += fields[f, j] * wm
@@ -88,9 +91,7 @@ def _interpolate(qx, qy, start, index, sx, sy, svol, fields, h, kernel_id, metho
                 out[f, a] = 0.0
             for k in range(n_terms):
                 j = index[start[a] + k] if k < start[a + 1] - start[a] else np.int64(a)
-                rx = qx[a] - sx[j]
-                ry = qy[a] - sy[j]
-                w = kernel_w(np.sqrt(rx * rx + ry * ry), h, kernel_id) * svol[j] * shep
+                w = wbuf[at + k] * shep
                 for f in range(nf):
                     out[f, a] += fields[f, j] * w
 
@@ -116,7 +117,8 @@ def interpolate(qx, qy, neighbours, source, fields, h, kernel_id, method=SHEPARD
     if nq:
         _interpolate(qx, qy, neighbours.start, neighbours.index, source.x, source.y,
                      source.m / source.rho, fields, float(h), int(kernel_id), int(method),
-                     bool(add_self), float(min_det), float(max_gain), out, wsum, used)
+                     bool(add_self), float(min_det), float(max_gain), out, wsum, used,
+                     np.empty(neighbours.start[-1] + nq))
     return out, wsum, used
 
 

@@ -171,3 +171,82 @@ def test_mls_gain_guard_falls_back_outside_the_cloud():
     _, _, used_f = run(src, q, const, h, WENDLAND, MLS, max_gain=np.inf)
     assert used_f.all() and not used_g.any()
     np.testing.assert_allclose(vals_g[0], 5.0, rtol=1e-12)
+
+
+def _plain_interpolate(qx, qy, nb, src, fields, h, kernel_id, method, add_self, min_det,
+                       max_gain):
+    """The sums of :func:`interpolate` in plain Python, each pass computing its kernel
+    values afresh (the jitted version keeps the first pass's): same operations, same
+    order, so the same bits."""
+    from sphbc.kernels import kernel_w
+    w_of = kernel_w.py_func
+    vol = src.m / src.rho
+    out = np.zeros((len(fields), qx.size))
+    wsum = np.zeros(qx.size)
+    used = np.zeros(qx.size, bool)
+    for a in range(qx.size):
+        js = list(nb.index[nb.start[a]:nb.start[a + 1]]) + ([a] if add_self else [])
+
+        def w_r(j):
+            rx, ry = qx[a] - src.x[j], qy[a] - src.y[j]
+            return w_of(np.sqrt(rx * rx + ry * ry), h, kernel_id) * vol[j], rx, ry
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        for j in js:
+            w, rx, ry = w_r(j)
+            a00 += w
+            a01 += w * rx / h
+            a02 += w * ry / h
+            a11 += w * rx * rx / (h * h)
+            a12 += w * rx * ry / (h * h)
+            a22 += w * ry * ry / (h * h)
+        wsum[a] = a00
+        if a00 <= 0.0:
+            continue
+        b0, b1, b2 = 1.0 / a00, 0.0, 0.0
+        if method == MLS:
+            c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
+            det = a00 * c00 + a01 * c01 + a02 * c02
+            if det / (a00 * a00 * a00) > min_det:
+                b0, b1, b2 = c00 / det, c01 / det, c02 / det
+                used[a] = True
+        gain = 0.0
+        for j in js:
+            w, rx, ry = w_r(j)
+            wm = w * (b0 + b1 * rx / h + b2 * ry / h)
+            gain += abs(wm)
+            for f in range(len(fields)):
+                out[f, a] += fields[f][j] * wm
+        if used[a] and gain > max_gain * (1.0 + 1e-9):
+            used[a] = False
+            out[:, a] = 0.0
+            for j in js:
+                w = w_r(j)[0] * (1.0 / a00)
+                for f in range(len(fields)):
+                    out[f, a] += fields[f][j] * w
+    return out, wsum, used
+
+
+@pytest.mark.parametrize("method", [SHEPARD, MLS])
+@pytest.mark.parametrize("add_self", [False, True])
+def test_kept_kernel_values_give_the_plain_sums_bit_for_bit(method, add_self):
+    """The jitted interpolation (kernel values kept between its passes) gives the plain
+    sums to the bit, at interior and edge points, where MLS holds, falls back at the
+    determinant guard and at the gain guard (max_gain 1.2 here, so both fallbacks occur)."""
+    src = source(jitter=0.3, seed=5, density_noise=0.05)
+    h = 1.3 * DX
+    grid = CellGrid(src.x, src.y, SUPPORT * h)
+    if add_self:
+        qx, qy = src.x, src.y
+    else:
+        inner, edge = query_points(5)
+        q = np.vstack([inner, edge, [[-0.9 * h, 0.5 * DX], [-1.9 * h, 0.5 * DX]]])
+        qx, qy = q[:, 0].copy(), q[:, 1].copy()
+    nb = grid.query(qx, qy, exclude_self=add_self)
+    fields = [np.sin(src.x / DX) + src.y, src.rho]
+    got = interpolate(qx, qy, nb, src, fields, h, WENDLAND, method, add_self=add_self,
+                      max_gain=1.2)
+    want = _plain_interpolate(qx, qy, nb, src, fields, h, WENDLAND, method, add_self, 1e-4, 1.2)
+    for g, w in zip(got, want):
+        assert np.array_equal(g, w)
+    if method == MLS:
+        assert 0 < got[2].sum() < got[2].size  # both branches taken
