@@ -193,6 +193,11 @@ def test_kept_query_finds_what_a_fresh_search_finds(n_src, n_q, exclude_self, sk
     qx2, qy2 = (sx2, sy2) if exclude_self else (qx + dqx, qy + dqy)
     got = kq.query(sx2, sy2, qx2, qy2, exclude_self)
     assert kq.searches == 1, "a valid candidate list was searched again"
+    for i in range(qx2.size):  # the candidates closer than radius, in the candidates' order
+        cand = kq.cand.index[kq.cand.start[i]:kq.cand.start[i + 1]]
+        near = [j for j in cand if (qx2[i] - sx2[j]) * (qx2[i] - sx2[j])
+                + (qy2[i] - sy2[j]) * (qy2[i] - sy2[j]) < radius * radius]
+        assert list(got.index[got.start[i]:got.start[i + 1]]) == near
     assert _as_sets(got) == _as_sets(CellGrid(sx2, sy2, radius).query(qx2, qy2, exclude_self))
     if n_src:
         sx3 = sx2.copy()
