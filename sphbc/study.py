@@ -134,10 +134,11 @@ def _concat(datasets, dim):
 
 
 def write_study(paths, study_path):
-    """Write :func:`combine` of the runs {scheme: path} to ``study_path`` one snapshot at a
-    time: the small variables are combined in memory, each particle field is copied run by
-    run and time by time into its (scheme, time, particle) variable (float32, compressed,
-    NaN where a run has no such time), so memory does not grow with schemes x snapshots."""
+    """Write :func:`combine` of the runs {scheme: path} to ``study_path`` a few snapshots at
+    a time: the small variables are combined in memory, each particle field is copied run
+    by run, one chunk of the run's file at a time, into its (scheme, time, particle)
+    variable (float32, compressed, NaN where a run has no such time), so memory does not
+    grow with schemes x snapshots."""
     import netCDF4
     from .record import SNAPSHOT_FIELDS
     from .stream import open_run
@@ -160,8 +161,8 @@ def write_study(paths, study_path):
 
 
 def _copy_fields(study_path, runs, fields, study):
-    """The particle fields of each run into the study file, one snapshot at a time
-    (dimensions scheme[, member], time, particle)."""
+    """The particle fields of each run into the study file, a chunk of the run's file at a
+    time (dimensions scheme[, member], time, particle)."""
     import netCDF4
     times = study["time"].values
     schemes = list(study["scheme"].values)

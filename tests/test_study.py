@@ -128,9 +128,9 @@ def test_p1_against_trixiparticles_at_the_same_resolution():
 
 
 def test_study_file_written_run_by_run_equals_the_combined_dataset(tmp_path):
-    """write_study (particle fields copied one snapshot at a time) writes what combine +
-    write_netcdf wrote: the same variables, dims, dtypes, attributes and values, NaN after a
-    run that diverged early (the outer join on time)."""
+    """write_study (particle fields copied a chunk of snapshots at a time) writes what
+    combine + write_netcdf wrote: the same variables, dims, dtypes, attributes and values,
+    NaN after a run that diverged early (the outer join on time)."""
     from sphbc.api import execute
     from sphbc.record import write_netcdf
     from sphbc.study import combine, write_study
