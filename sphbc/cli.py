@@ -162,7 +162,8 @@ def fan_out_arguments(parser):
                         help="run on an existing dask scheduler, e.g. tcp://host:8786 "
                         "(docs/cluster.md)")
     parser.add_argument("--threads", type=int, default=None,
-                        help="numba threads per run (default: all cores serially, 1 per worker)")
+                        help="numba threads per run (default: all cores serially; 1 per "
+                        "worker, the free cores shared among the last runs of a local cluster)")
 
 
 def _check_fan_out(args):

@@ -6,7 +6,10 @@ One engine for ``sphbc compare``, ``sphbc sweep`` and the studies scripts:
   each with ``threads`` numba threads (None: numba's default);
 * ``workers = N``: a :class:`distributed.LocalCluster` of N worker processes (spawned,
   loopback only, one task thread each), every run with ``threads`` numba threads (default
-  1; the JIT cache on disk is shared);
+  1; the JIT cache on disk is shared).  With the default, once fewer runs are left than
+  this machine has cores, each run still going is offered cores // runs-left threads,
+  taken up at its next step (:func:`_offer_cores`): the last run of a study does not
+  leave cores idle, and the output does not depend on the thread count;
 * ``scheduler = ADDRESS``: the runs go to an existing dask scheduler (its workers need
   the same environment, plugins included, and the outputs' folder on a shared file
   system: docs/cluster.md).
@@ -50,17 +53,27 @@ class Interrupted(Exception):
         self.label, self.signum, self.outcomes = label, signum, outcomes
 
 
-def run_one(config, threads=None, token=None):
+def run_one(config, threads=None, token=None, follow_offers=False):
     """Run one config dict in this process (also the task a dask worker runs): an
     :class:`Outcome` without its label.
 
     ``token``: a dask task's mark.  When a worker dies, dask recomputes the results it
     held, finished runs included; a finished run leaves ``<out>.<token>.done`` beside its
-    file, and a recomputation that finds it returns the file instead of running again."""
+    file, and a recomputation that finds it returns the file instead of running again.
+    ``follow_offers``: the run takes up the threads that :func:`_offer_cores` offers."""
     from .api import execute
     from .errors import SphbcError
     if threads:
         config = dict(config, threads=int(threads))
+    if follow_offers:
+        _OFFERED[0] = 0  # an offer made to this worker's previous run lapses
+        inner = config.get("progress")
+
+        def progress(t):
+            _take_offer()
+            if inner is not None:
+                inner(t)
+        config = dict(config, progress=progress)
     done = _done_mark(config, token)
     if done is not None and os.path.exists(done):
         return Outcome(None, path=config["out"])
@@ -80,6 +93,45 @@ def run_one(config, threads=None, token=None):
 
 def _done_mark(config, token):
     return None if token is None or not config.get("out") else f"{config['out']}.{token}.done"
+
+
+# in a worker: the numba threads offered to the run going on here (0: none offered)
+_OFFERED = [0]
+
+
+def _accept_offer(threads):
+    """Run in a worker by :func:`_offer_cores` (through ``Client.run``)."""
+    _OFFERED[0] = int(threads)
+
+
+def _take_offer():
+    """In the run's own thread (numba's thread count is per thread), at each step: use the
+    threads offered, at most the ones numba started."""
+    n = _OFFERED[0]
+    if n:
+        import numba
+        n = min(n, numba.config.NUMBA_NUM_THREADS)
+        if n != numba.get_num_threads():
+            numba.set_num_threads(n)
+
+
+def local_cores():
+    """The cores this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+def _offer_cores(client, futures, cores):
+    """Once fewer runs are left than ``cores``, offer each worker running one of them
+    cores // runs-left numba threads."""
+    left = {f.key for f in futures if not f.done()}
+    if not left or cores // len(left) < 2:
+        return
+    busy = [w for w, keys in client.processing().items() if left & set(keys)]
+    try:
+        if busy:
+            client.run(_accept_offer, cores // len(left), workers=busy)
+    except Exception:  # a worker gone meanwhile: the offer is only an offer
+        pass
 
 
 def fan_out(configs, labels=None, workers=None, scheduler=None, threads=None, progress=True):
@@ -126,7 +178,9 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                           "distributed") from None
     if workers is not None and workers < 1:
         raise ConfigError(f"workers = {workers}: must be >= 1")
+    offers = threads is None and scheduler is None  # this machine's cores, shared out
     threads = 1 if threads is None else threads
+    cores = local_cores()
     cluster = None
     # a run that kills its worker is reported, not retried on the next worker
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}), _worker_environ():
@@ -145,7 +199,7 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                 "spawned and import the main module)") from None
         try:
             token = uuid.uuid4().hex
-            futures = [client.submit(run_one, c, threads, f"{token}-{i}",
+            futures = [client.submit(run_one, c, threads, f"{token}-{i}", offers,
                                      key=f"sphbc-run-{i}-{_key(label)}", pure=False)
                        for i, (c, label) in enumerate(zip(configs, labels))]
             index = {f.key: i for i, f in enumerate(futures)}
@@ -162,6 +216,8 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                             outcome = Outcome(None, failed=f"{type(exc).__name__}: {why}")
                         outcomes[i] = _label(outcome, labels[i])
                         bar.update()
+                        if offers:
+                            _offer_cores(client, futures, cores)
                         if outcome.signal:
                             raise Interrupted(labels[i], outcome.signal,
                                               [o for o in outcomes if o])

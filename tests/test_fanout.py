@@ -206,6 +206,28 @@ def test_bad_fan_out_options_are_one_line_errors(tmp_path, capsys, argv, field):
     assert field in err and "\n" not in err
 
 
+def test_the_last_run_takes_up_the_cores_the_others_left(tmp_path):
+    """Local cluster, default threads: when the short run finishes, the long one is offered
+    the machine's cores and ends with that many numba threads (2 on the 2-core machine);
+    its file holds what a one-thread run in this process writes."""
+    import numba
+    from sphbc.fanout import fan_out, local_cores
+    cores = min(local_cores(), numba.config.NUMBA_NUM_THREADS)
+    base = {"case": "dambreak", "scheme": "mirror", "resolution": 10, "dt_out": 0.05}
+    configs = [dict(base, t_end=0.05, out=str(tmp_path / "short.nc")),
+               dict(base, t_end=1.0, out=str(tmp_path / "long.nc"))]
+    outcomes = fan_out(configs, ["short", "long"], workers=2, progress=False)
+    assert [o.path for o in outcomes] == [c["out"] for c in configs]
+    api.execute(dict(configs[1], threads=1, out=str(tmp_path / "serial.nc")))
+    with xr.open_dataset(tmp_path / "long.nc") as a, \
+            xr.open_dataset(tmp_path / "serial.nc") as b, \
+            xr.open_dataset(tmp_path / "short.nc") as c:
+        assert (a.attrs["threads"], b.attrs["threads"], c.attrs["threads"]) == (cores, 1, 1)
+        assert sorted(a.data_vars) == sorted(b.data_vars)
+        for name in a.data_vars:
+            xr.testing.assert_identical(a[name], b[name])
+
+
 def test_an_existing_scheduler_runs_the_study(tmp_path):
     """--scheduler ADDRESS: the runs go to a cluster that is already up (here a local one
     started by the test, loopback only), the same study as serially."""
