@@ -74,13 +74,17 @@ def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, 
 def test_kept_buffers_give_the_sums_of_fresh_ones(a, b, nva, nvb, seed):
     """One PairLists evaluates two unrelated states in turn (other particle and pair counts,
     other virtual sets): the second evaluation, on buffers kept from the first, gives the
-    same bits as a PairLists made for it alone."""
+    same bits as a PairLists made for it alone.  The lists are forgotten in between
+    (``reset`` keeps the buffers): two states of one count lying within half the skin of
+    each other would otherwise keep the first state's lists, whose order of additions is
+    another (a valid reuse, tests above)."""
     rng = np.random.default_rng(seed)
     h = b[-1]
     kept = PairLists(SUPPORT * h, 0.3 * h)
     args = (h, WENDLAND, 0.1, 0.1, 1e-3, 0.1, True, True)
     for fl, nv in ((a, nva), (b, nvb)):
         vs = random_virtual(rng, fl[0], fl[1], h, nv)
+        kept.reset()
         got = listed(kept, fl[:7], vs, *args)
     want = listed(PairLists(SUPPORT * h, 0.3 * h), b[:7], vs, *args)
     for g_, w in zip(got, want):
