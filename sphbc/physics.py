@@ -209,71 +209,91 @@ def _sum_listed(k, fs, pi_rho2, ss, start, index, same_set, h, kernel_id, c0, al
     return dr, fx, fy
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, inline="always")
+def _pair_terms(rx, ry, r2, f, uij, vij, pi_rho2, pj_rho2, rhoi, rhoj, mi, mj, voli, volj,
+                yi, yj, avisc, eps, dcoef, hydro, nu, laminar):
+    """The terms of a fluid-fluid pair for both members, given F = W'(r)/r:
+    (drho_i, ax_i, ay_i, drho_s, ax_s, ay_s).  grad_s W = -grad_i W, Pi and the continuity
+    term symmetric, the delta-SPH bracket antisymmetric (0 when delta = 0), m_i and V_i
+    in place of m_s and V_s.  Pi_ij through min(v.r, 0), without a branch (v.r < 0 is a
+    coin toss, and a mispredicted jump costs more than the division)."""
+    vr = uij * rx + vij * ry
+    coef = pi_rho2 + pj_rho2
+    coef -= avisc * min(vr, 0.0) / ((r2 + eps) * (0.5 * (rhoi + rhoj)))
+    coef *= f
+    gx = coef * rx
+    gy = coef * ry
+    cont = f * vr
+    ax_i = -mj * gx
+    ay_i = -mj * gy
+    ax_s = mi * gx
+    ay_s = mi * gy
+    if laminar:
+        lam = 4.0 * nu * f * r2 / ((rhoi + rhoj) * (r2 + eps))
+        ax_i += mj * lam * uij
+        ay_i += mj * lam * vij
+        ax_s -= mi * lam * uij
+        ay_s -= mi * lam * vij
+    bracket = dcoef * (rhoj - rhoi - hydro * (yi - yj)) * f
+    return mj * cont - bracket * volj, ax_i, ay_i, mi * cont + bracket * voli, ax_s, ay_s
+
+
+@njit(cache=True, parallel=True, fastmath={"reassoc"})
 def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share):
-    """Each fluid-fluid pair (k, s > k) of the half list once: particle k's terms summed
-    into ``own[k]``, the partner's into ``share[e]`` of the entry e.  The terms of s
-    follow from those of k: grad_s W = -grad_k W, Pi and the continuity term symmetric,
-    the delta-SPH bracket antisymmetric, m_k and V_k in place of m_s and V_s."""
+    """Each fluid-fluid pair (k, s > k) of the half list once (:func:`_pair_terms`):
+    particle k's terms summed into ``own[k]``, the partner's stored in ``share[:, e]`` of
+    the entry e (one row per sum, so that a particle's entries are stored contiguously).
+
+    Compiled with ``reassoc`` (and nothing else of fastmath), which lets the compiler
+    regroup the three sums over a particle's entries and so run two entries at once
+    (SIMD; the Wendland loop has no branch: (1 - q/2) clipped at 0 gives F = 0 beyond
+    2h, where a quarter of the entries lie).  The grouping depends on the entry count
+    only, so the sums are the same for any thread count and any buffers; they differ
+    from the one-by-one order by round-off (tests/test_verlet.py)."""
     r2max = 4.0 * h * h
     eps = 0.01 * h * h
     dcoef = 2.0 * delta * h * c0
     avisc = alpha * c0 * h
     inv_h = 1.0 / h
     cw = -5.0 * 7.0 / (4.0 * np.pi) / (h * h * h * h)
+    laminar = nu > 0.0
+    wendland = kernel_id == WENDLAND
+    d_s, ax_s, ay_s = share[0], share[1], share[2]  # rows: a 2D store does not vectorise
     for k in prange(fs.shape[0]):
         xi, yi, ui, vi, rhoi, pi_rho2 = fs[k, 0], fs[k, 1], fs[k, 2], fs[k, 3], fs[k, 6], fs[k, 7]
         mi, voli = fs[k, 8], fs[k, 9]
         dr = 0.0
         fx = 0.0
         fy = 0.0
-        for e in range(start[k], start[k + 1]):
-            s = index[e]
-            rx = xi - fs[s, 0]
-            ry = yi - fs[s, 1]
-            r2 = rx * rx + ry * ry
-            # no branch on the cutoff for Wendland (a quarter of the entries lie in the
-            # skin, an unpredictable jump): (1 - q/2) clipped at 0 gives F = 0 beyond 2h
-            if kernel_id == WENDLAND:
+        if wendland:
+            for e in range(start[k], start[k + 1]):
+                s = index[e]
+                rx = xi - fs[s, 0]
+                ry = yi - fs[s, 1]
+                r2 = rx * rx + ry * ry
                 t = max(1.0 - 0.5 * np.sqrt(r2) * inv_h, 0.0)
-                f = cw * t * t * t
-            else:
-                f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id) if r2 < r2max else 0.0
-            f = f if r2 > 0.0 else 0.0
-            uij = ui - fs[s, 2]
-            vij = vi - fs[s, 3]
-            vr = uij * rx + vij * ry
-            # Pi_ij without a branch (vr < 0 is a coin toss, a mispredicted jump costs more
-            # than the division): min(vr, 0) makes the term an exact 0 otherwise
-            coef = pi_rho2 + fs[s, 7]
-            coef -= avisc * min(vr, 0.0) / ((r2 + eps) * (0.5 * (rhoi + fs[s, 6])))
-            coef *= f
-            gx = coef * rx
-            gy = coef * ry
-            cont = f * vr
-            mj = fs[s, 8]
-            ax_i = -mj * gx
-            ay_i = -mj * gy
-            ax_s = mi * gx
-            ay_s = mi * gy
-            if nu > 0.0:
-                lam = 4.0 * nu * f * r2 / ((rhoi + fs[s, 6]) * (r2 + eps))
-                ax_i += mj * lam * uij
-                ay_i += mj * lam * vij
-                ax_s -= mi * lam * uij
-                ay_s -= mi * lam * vij
-            dr_i = mj * cont
-            dr_s = mi * cont
-            if delta > 0.0:
-                bracket = dcoef * (fs[s, 6] - rhoi - hydro * (yi - fs[s, 1])) * f
-                dr_i -= bracket * fs[s, 9]
-                dr_s += bracket * voli
-            dr += dr_i
-            fx += ax_i
-            fy += ay_i
-            share[e, 0] = dr_s
-            share[e, 1] = ax_s
-            share[e, 2] = ay_s
+                f = cw * t * t * t if r2 > 0.0 else 0.0
+                d_e, ax_e, ay_e, d_s[e], ax_s[e], ay_s[e] = _pair_terms(
+                    rx, ry, r2, f, ui - fs[s, 2], vi - fs[s, 3], pi_rho2, fs[s, 7], rhoi,
+                    fs[s, 6], mi, fs[s, 8], voli, fs[s, 9], yi, fs[s, 1], avisc, eps, dcoef,
+                    hydro, nu, laminar)
+                dr += d_e
+                fx += ax_e
+                fy += ay_e
+        else:
+            for e in range(start[k], start[k + 1]):
+                s = index[e]
+                rx = xi - fs[s, 0]
+                ry = yi - fs[s, 1]
+                r2 = rx * rx + ry * ry
+                f = kernel_dw_over_r(np.sqrt(r2), h, kernel_id) if 0.0 < r2 < r2max else 0.0
+                d_e, ax_e, ay_e, d_s[e], ax_s[e], ay_s[e] = _pair_terms(
+                    rx, ry, r2, f, ui - fs[s, 2], vi - fs[s, 3], pi_rho2, fs[s, 7], rhoi,
+                    fs[s, 6], mi, fs[s, 8], voli, fs[s, 9], yi, fs[s, 1], avisc, eps, dcoef,
+                    hydro, nu, laminar)
+                dr += d_e
+                fx += ax_e
+                fy += ay_e
         own[k, 0] = dr
         own[k, 1] = fx
         own[k, 2] = fy
@@ -302,14 +322,15 @@ def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentr
     _gather(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vs)
     n = x.shape[0]
     _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share)
+    d_s, ax_s, ay_s = share[0], share[1], share[2]
     for k in prange(n):
         i = order[k]
         d1, fx1, fy1 = own[k, 0], own[k, 1], own[k, 2]
         for t in range(tstart[k], tstart[k + 1]):
             e = tentry[t]
-            d1 += share[e, 0]
-            fx1 += share[e, 1]
-            fy1 += share[e, 2]
+            d1 += d_s[e]
+            fx1 += ax_s[e]
+            fy1 += ay_s[e]
         pv_rho2 = max(fs[k, 7], 0.0) if wall_pushes_only else fs[k, 7]
         d2, fx2, fy2 = _sum_listed(k, fs, pv_rho2, vs, vstart, vindex, False, h, kernel_id, c0,
                                    alpha_virtual, nu, delta, hydro)

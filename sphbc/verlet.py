@@ -76,11 +76,15 @@ class PairLists:
 
     def work(self, n_virtual):
         """The buffers of :func:`sphbc.physics.fluid_rates_listed` for the current lists:
-        the fluid and virtual sets gathered (ten columns), own sums and pair shares."""
+        the fluid and virtual sets gathered (ten columns), own sums, and the pair shares
+        (three rows of at least one column per entry)."""
         n = self.start.shape[0] - 1
+        entries = self.index.shape[0]
+        share = self._work.get("share")
+        if share is None or share.shape[1] < entries:
+            share = self._work["share"] = np.empty((3, entries + entries // 4))
         return (self._buffer("fs", n, 10, exact=True), self._buffer("vs", n_virtual, 10),
-                self._buffer("own", n, 3, exact=True),
-                self._buffer("share", self.index.shape[0], 3))
+                self._buffer("own", n, 3, exact=True), share)
 
     def reset(self):
         """Forget the lists: the next :meth:`update` builds both."""
