@@ -246,8 +246,8 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
 
     Compiled with ``reassoc`` (and nothing else of fastmath), which lets the compiler
     regroup the three sums over a particle's entries and so run two entries at once
-    (SIMD; the Wendland loop has no branch: (1 - q/2) clipped at 0 gives F = 0 beyond
-    2h, where a quarter of the entries lie).  The grouping depends on the entry count
+    (SIMD; the Wendland loop has no branch that depends on the pair: (1 - q/2) clipped
+    at 0 gives F = 0 beyond 2h, where a quarter of the entries lie).  The grouping depends on the entry count
     only, so the sums are the same for any thread count and any buffers; they differ
     from the one-by-one order by round-off (tests/test_verlet.py)."""
     r2max = 4.0 * h * h
