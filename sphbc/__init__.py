@@ -3,9 +3,10 @@ import os
 
 __version__ = "0.1.0"
 
-# numba's OpenMP layer spins its idle threads by default; on a 2-core machine with any
-# other process running, that made a step 15x slower in our measurements.  Passive
-# waiting costs nothing measurable when the machine is quiet.  Set before numba loads.
+# numba's OpenMP threads sleep between parallel loops unless the user says otherwise:
+# with any other process busy on the cores, spinning threads slow a step several times
+# over (studies/RESULTS.md, Speed).  On a machine of one's own spinning is faster:
+# docs/options.md says how (GOMP_SPINCOUNT).  Set before numba loads.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from .errors import ConfigError, PluginError, SphbcError  # noqa: E402
