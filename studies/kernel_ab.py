@@ -82,12 +82,10 @@ def arguments_for(physics, verlet, sim, args):
     out[FLUID_LISTS] = [pl.order, pl.start, pl.index, pl.tstart, pl.tentry]
     out[VIRTUAL_LISTS] = [pl.vorder, pl.vstart, pl.vindex]
     out[RATES] = [np.empty_like(a) for a in args[RATES]]
-    params = inspect.signature(physics.fluid_rates_listed.py_func).parameters
-    if "work" in params:
+    if "work" in inspect.signature(physics.fluid_rates_listed.py_func).parameters:
         out[-1] = pl.work(vx.shape[0])
-    else:
-        out = out[:-1]
-    return out, out[RATES] if "work" in params else out[-3:]
+        return out, out[RATES]
+    return out[:-1], out[RATES]  # a commit before the kept buffers: no work argument
 
 
 def fastest(fn, args, calls=5):
