@@ -61,6 +61,16 @@ def row_runs(i, qx, qy, x0, y0, cell, ncx, ncy):
 ALL, NOT_SELF, AFTER = 0, 1, 2  # scan_cells' ``skip``: none, source id i, positions <= i
 
 
+@njit(cache=True, inline="always")
+def _run(i, jy, jx_lo, jx_hi, ncx, cell_start, skip):
+    """The positions [lo, hi) of the sources in row jy's cells jx_lo..jx_hi; with AFTER
+    only those after query i's own position (hi <= lo when none is)."""
+    lo = cell_start[jy * ncx + jx_lo]
+    if skip == AFTER:
+        lo = max(lo, i + 1)
+    return lo, cell_start[jy * ncx + jx_hi + 1]
+
+
 @njit(cache=True, parallel=True)
 def scan_cells(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius, skip,
                positions):
@@ -70,7 +80,8 @@ def scan_cells(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius
     ``skip``: ALL keeps every source, NOT_SELF drops source id i from query i, AFTER keeps
     positions s > i only (queries in the same cell order: each pair once).  Each query
     writes its hits into its own slot of a scratch array sized by its candidates (the
-    points in its 3 x 3 cells), then the hits are packed."""
+    points in its 3 x 3 cells; with AFTER those after it, whose runs the scan starts at
+    i + 1), then the hits are packed."""
     nq = qx.shape[0]
     r2max = radius * radius
     slot = np.zeros(nq + 1, np.int64)
@@ -78,7 +89,8 @@ def scan_cells(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius
         jy_lo, jy_hi, jx_lo, jx_hi = row_runs(i, qx, qy, x0, y0, cell, ncx, ncy)
         if jx_lo <= jx_hi:
             for jy in range(jy_lo, jy_hi):
-                slot[i + 1] += cell_start[jy * ncx + jx_hi + 1] - cell_start[jy * ncx + jx_lo]
+                lo, hi = _run(i, jy, jx_lo, jx_hi, ncx, cell_start, skip)
+                slot[i + 1] += max(hi - lo, 0)
     for i in range(nq):
         slot[i + 1] += slot[i]
     scratch = np.empty(slot[nq], np.int64)
@@ -88,9 +100,10 @@ def scan_cells(qx, qy, sx, sy, x0, y0, cell, ncx, ncy, cell_start, order, radius
         found = 0
         if jx_lo <= jx_hi:
             for jy in range(jy_lo, jy_hi):
-                for s in range(cell_start[jy * ncx + jx_lo], cell_start[jy * ncx + jx_hi + 1]):
+                lo, hi = _run(i, jy, jx_lo, jx_hi, ncx, cell_start, skip)
+                for s in range(lo, hi):
                     j = order[s]
-                    if (skip == NOT_SELF and j == i) or (skip == AFTER and s <= i):
+                    if skip == NOT_SELF and j == i:
                         continue
                     dx = qx[i] - sx[s]
                     dy = qy[i] - sy[s]

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sphbc.neighbours import CellGrid, find_neighbours
+from sphbc.neighbours import AFTER, ALL, CellGrid, find_neighbours, scan_cells
 
 
 def brute_force(qx, qy, sx, sy, radius, exclude_self=False):
@@ -88,6 +88,25 @@ def test_other_query_set_matches_brute_force(src, rfac, exclude_self, data):
         qy[:n_q] += sy.mean()
     nb = find_neighbours(qx, qy, sx, sy, radius, exclude_self=exclude_self)
     assert as_lists(nb, len(qx)) == brute_force(qx, qy, sx, sy, radius, exclude_self)
+
+
+@given(data=point_sets(), rfac=radii)
+def test_half_list_is_the_full_list_after_each_point(data, rfac):
+    """The half list (AFTER, the fluid sums' each-pair-once list) holds, for the points in
+    cell order, exactly the entries s > i of the full list, in the full list's order: its
+    runs start at i + 1 instead of testing every candidate."""
+    x, y, scale = data
+    radius = rfac * scale
+    grid = CellGrid(x, y, radius)
+    qx, qy = np.ascontiguousarray(x[grid.order]), np.ascontiguousarray(y[grid.order])
+    lists = {}
+    for skip in (ALL, AFTER):
+        start, index = scan_cells(qx, qy, qx, qy, grid.x0, grid.y0, grid.radius, grid.ncx,
+                                  grid.ncy, grid.cell_start, grid.order, radius, skip, True)
+        lists[skip] = [index[start[i]:start[i + 1]].tolist() for i in range(len(x))]
+    assert lists[AFTER] == [[s for s in row if s > i] for i, row in enumerate(lists[ALL])]
+    pairs = sum(len(row) for row in brute_force(x, y, x, y, radius, exclude_self=True))
+    assert 2 * sum(len(row) for row in lists[AFTER]) == pairs
 
 
 def test_radius_is_strict():
