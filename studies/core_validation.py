@@ -5,10 +5,10 @@
     python studies/core_validation.py surge       [--resolution 40]
 
 Each command runs every scheme (a local dask cluster of two processes, one numba thread
-each), writes
-the netCDF files to studies/out/ and prints a markdown table (also appended to
-studies/out/<command>-<resolution>.md).  Metrics follow ../shared/PHYSICS.md
-(copied definitions in sphbc/metrics.py); references through sphbc.metrics.reference_path.
+each), writes the netCDF files to studies/out/ and prints a markdown table (also appended to
+studies/out/<command>-<resolution>.md).  ``surge`` with the default schemes and no ``--set``
+also writes its table to studies/surge/front-<resolution>.md (the surge study's front
+table).  Metrics: sphbc/metrics.py; references through sphbc.metrics.reference_path.
 """
 import argparse
 import math
@@ -142,6 +142,10 @@ def main(argv=None):
     print(text)
     with open(OUT / f"{args.study}-{args.resolution}.md", "a") as fh:
         fh.write(text + "\n")
+    if args.study == "surge" and not args.set and args.schemes == list(SCHEMES):
+        target = HERE / "surge" / f"front-{args.resolution}.md"
+        target.write_text(text + "\n")
+        print(f"wrote {target.relative_to(HERE.parent)}")
 
 
 if __name__ == "__main__":

@@ -5,9 +5,9 @@ run-to-run spread?
 
 Runs ``sphbc compare dambreak --ensemble M --workers W --resolution N`` into
 studies/out/ensemble-N (``--reuse``: tabulates the runs already there), then writes
-studies/tables/ensemble-N.md -- each metric's mean, standard deviation and range over the
+studies/ensembles/ensemble-N.md -- each metric's mean, standard deviation and range over the
 completed members, and for each pair of schemes whether the ranges of P1's RMS, first
-maximum and the near-wall roughness overlap -- and studies/figures/ensemble-N-probes.png,
+maximum and the near-wall roughness overlap -- and studies/ensembles/ensemble-N-probes.png,
 P1 of member 0 with the band [min, max] over the members (the seed's three and adami).
 """
 import argparse
@@ -16,6 +16,7 @@ import math
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+FOLDER = HERE / "ensembles"  # the study's tables and figures
 METRICS = [("P1_rms_2_5.6", "P1 RMS Buchner"), ("P1_rms_trixiparticles", "P1 RMS TrixiParticles"),
            ("P1_first_max", "P1 first max"), ("roughness_1.0_1.4s", "roughness"),
            ("P1_onset_tstar", "P1 onset t*"), ("outside_max", "outside"),
@@ -66,7 +67,7 @@ def table(out_dir, resolution):
     intro = (f"Dam break, H/dx {resolution}, {int(stats[0]['members'])} members per scheme "
              "(initial positions moved by up to 0.05 dx; member 0 unperturbed): mean +- "
              "standard deviation [min, max] over the completed members.")
-    target = HERE / "tables" / f"ensemble-{resolution}.md"
+    target = FOLDER / f"ensemble-{resolution}.md"
     target.write_text(stats_markdown(stats, intro))
     print(target.read_text())
 
@@ -106,7 +107,7 @@ def figure(out_dir, resolution):
                  f"{ds.sizes['member']} members (axis clipped)", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    target = HERE / "figures" / f"ensemble-{resolution}-probes.png"
+    target = FOLDER / f"ensemble-{resolution}-probes.png"
     fig.savefig(target, dpi=110)
     print(f"figure: {target.relative_to(HERE.parent)}")
 
@@ -124,8 +125,7 @@ def main(argv=None):
         from sphbc.study import compare
         compare("dambreak", sorted(load_schemes()), out_dir, workers=args.workers,
                 ensemble=args.members, resolution=args.resolution)
-    (HERE / "tables").mkdir(exist_ok=True)
-    (HERE / "figures").mkdir(exist_ok=True)
+    FOLDER.mkdir(exist_ok=True)
     table(out_dir, args.resolution)
     figure(out_dir, args.resolution)
 

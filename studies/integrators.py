@@ -3,9 +3,9 @@ within the run-to-run spread?
 
     python studies/integrators.py [--workers 2] [--reuse]
 
-Runs ``sphbc sweep studies/sweeps/leapfrog-80.toml`` (liu-shao, the dam break at H/dx 80,
+Runs ``sphbc sweep studies/integrators/leapfrog-80.toml`` (liu-shao, the dam break at H/dx 80,
 six members with each integrator) into studies/out/sweep-leapfrog-80 (``--reuse``: tabulates
-the runs already there) and writes studies/tables/integrators-80.md: each metric's mean,
+the runs already there) and writes studies/integrators/integrators-80.md: each metric's mean,
 standard deviation and range over the completed members, and whether pc's and leapfrog's
 ranges overlap.
 """
@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-SWEEP = HERE / "sweeps" / "leapfrog-80.toml"
+FOLDER = HERE / "integrators"  # the study: its sweep file and table
+SWEEP = FOLDER / "leapfrog-80.toml"
 
 
 def main(argv=None):
@@ -38,7 +39,7 @@ def main(argv=None):
     intro = ("Dam break, liu-shao, H/dx 80, 6 members per integrator (initial positions moved "
              "by up to 0.05 dx; member 0 unperturbed): mean +- standard deviation [min, max] "
              "over the completed members.")
-    target = HERE / "tables" / "integrators-80.md"
+    target = FOLDER / "integrators-80.md"
     target.write_text(stats_markdown(statistics(rows), intro, label="integrator"))
     print(target.read_text())
 

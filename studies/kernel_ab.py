@@ -11,7 +11,7 @@ with this tree's sphbc and with REV's (`git archive` into a temporary folder, im
 a package of its own name; its pair lists are built by its own `PairLists`): the fastest
 of ``--rounds`` rounds of five calls each, so that both see the same machine.  It prints
 both times, their ratio and the largest difference of the three rates (relative to each
-rate's largest magnitude).  REV must have `fluid_rates_listed` (from b78aa12 on).
+rate's largest magnitude).  REV must have `fluid_rates_listed` (the solver's listed sums).
 """
 import argparse
 import importlib
@@ -47,7 +47,7 @@ def import_revision(rev, folder):
     if not (hasattr(physics, "fluid_rates_listed")
             and os.path.exists(os.path.join(folder, name, "verlet.py"))):
         raise SystemExit(f"kernel_ab: error: REV = {rev!r} has no fluid_rates_listed "
-                         "(commits from b78aa12 on)")
+                         "(commits that have fluid_rates_listed)")
     return physics, importlib.import_module(name + ".verlet")
 
 

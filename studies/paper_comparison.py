@@ -13,9 +13,10 @@
 
 Every study runs its schemes side by side with :func:`sphbc.study.compare` (two worker
 processes, one numba thread each) into ``studies/out/<study>-<resolution>/`` (netCDF,
-metrics.csv/md, figures; not committed) and copies the metrics table to
-``studies/tables/`` and the figures to ``studies/figures/`` (committed; RESULTS.md shows
-them).  ``--reuse`` tabulates runs that already exist instead of running them again.
+metrics.csv/md, figures; not committed) and copies the metrics table and the figures to
+the study's folder, ``studies/<folder>/`` (committed; :func:`study_folder` names it, the
+folder's README.md shows them).  ``--reuse`` tabulates runs that already exist instead of
+running them again.  ``python studies/readmes.py`` then refreshes the READMEs' tables.
 """
 import argparse
 import math
@@ -25,7 +26,17 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-OUT, TABLES, FIGURES = HERE / "out", HERE / "tables", HERE / "figures"
+OUT = HERE / "out"
+# a table's name (its first word) -> the study folder it is written to, where they differ
+FOLDERS = {"walls": "dambreak"}
+
+
+def study_folder(name):
+    """The folder under studies/ that a table or figure named ``name`` belongs to:
+    'dambreak-40' -> studies/dambreak, 'walls-80' -> studies/dambreak, 'options-adami-40'
+    -> studies/options."""
+    first = name.split("-", 1)[0]
+    return HERE / FOLDERS.get(first, first)
 SEED_SCHEMES = ["monaghan", "liu-shao", "mirror"]
 WALLS_TODAY = ["adami", "dbc", "mdbc", "marrone"]  # beyond the seed: what users run today
 SCHEMES = SEED_SCHEMES + WALLS_TODAY
@@ -97,24 +108,25 @@ def _runs(case, schemes, out_dir, reuse, **config):
 
 
 def _tabulate(paths, refused, out_dir, name, times):
-    """Combine, write metrics and figures, copy them to studies/tables and studies/figures."""
+    """Combine, write metrics and figures, copy them to the study's folder."""
     from sphbc.study import summarise
     _, _, pngs = summarise(paths, refused, out_dir, times)
-    TABLES.mkdir(exist_ok=True)
-    FIGURES.mkdir(exist_ok=True)
-    shutil.copy(out_dir / "metrics.md", TABLES / f"{name}.md")
+    folder = study_folder(name)
+    folder.mkdir(exist_ok=True)
+    shutil.copy(out_dir / "metrics.md", folder / f"{name}.md")
     print((out_dir / "metrics.md").read_text())
     for png in pngs:
-        target = FIGURES / f"{name}-{Path(png).name.split('-', 1)[1]}"
+        target = folder / f"{name}-{Path(png).name.split('-', 1)[1]}"
         shutil.copy(png, target)
         print(f"figure: {target.relative_to(HERE.parent)}")
 
 
 def _write_table(name, lines, refused):
-    """Write a study's markdown ``lines`` (and the schemes that refused) to studies/tables."""
+    """Write a study's markdown ``lines`` (and the schemes that refused) to its folder."""
     lines = lines + [f"\n{s}: refused ({why})" for s, why in refused.items()]
-    TABLES.mkdir(exist_ok=True)
-    target = TABLES / name
+    folder = study_folder(name)
+    folder.mkdir(exist_ok=True)
+    target = folder / name
     target.write_text("\n".join(lines) + "\n")
     print(target.read_text())
 
@@ -161,8 +173,8 @@ def study_options(args):
              **run_metrics(xr.open_dataset(paths[label]))} for label, settings in options]
     out_dir.mkdir(parents=True, exist_ok=True)
     write_table(rows, out_dir)
-    TABLES.mkdir(exist_ok=True)
-    shutil.copy(out_dir / "metrics.md", TABLES / f"{name}.md")
+    study_folder(name).mkdir(exist_ok=True)
+    shutil.copy(out_dir / "metrics.md", study_folder(name) / f"{name}.md")
     print((out_dir / "metrics.md").read_text())
 
 
@@ -423,8 +435,8 @@ def study_sensors(args):
               for label, (t, x) in fronts.items()]
     lines.append("")
     fig.tight_layout()
-    FIGURES.mkdir(exist_ok=True)
-    png = FIGURES / f"sensors-{res}.png"
+    study_folder("sensors").mkdir(exist_ok=True)
+    png = study_folder("sensors") / f"sensors-{res}.png"
     fig.savefig(png, dpi=100)
     _write_table(f"sensors-{res}.md", lines, refused)
     print(f"figure: {png.relative_to(HERE.parent)}")

@@ -5,11 +5,10 @@
 
 Each point is one ``sphbc bench dambreak --t-start 0`` in a fresh process (from rest, so
 that H/dx 160 and 320 need no long run to reach a flow in motion; the in-motion figures
-at H/dx 40 and 80 are ``sphbc bench``'s default and are reported beside these in
-RESULTS.md).  Writes studies/tables/speed-<scheme>.md and studies/figures/speed-<scheme>.png
-with DualSPHysics 5.4's CPU rate on the same machine type drawn as bands (measured for
-issue 18 on 2026-12-16: 2D dam break, 21 001 particles; 1.2-1.8 M particle-evaluations/s
-with 2 threads, 0.95-0.99 M with 1).
+at H/dx 40 and 80 are ``sphbc bench``'s default).  Writes studies/speed/speed-<scheme>.md
+and studies/speed/speed-<scheme>.png with DualSPHysics 5.4's CPU rate on the same machine
+type drawn as bands (2D dam break, 21 001 particles; 1.2-1.8 M particle-evaluations/s with
+2 threads, 0.95-0.99 M with 1).
 """
 import argparse
 import json
@@ -18,6 +17,7 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FOLDER = os.path.join(HERE, "speed")  # the study's table and figure
 STEPS = {40: 200, 80: 100, 160: 40, 320: 15}
 DUALSPHYSICS = {2: (1.2e6, 1.8e6), 1: (0.95e6, 0.99e6)}
 
@@ -47,8 +47,8 @@ def main(argv=None):
             print(f"H/dx {res}, {t} threads: {r['fluid_particles']} particles, "
                   f"{r['particle_evaluations_per_s']:.3g} particle-evaluations/s, "
                   f"{r['ms_per_step']:.2f} ms/step", flush=True)
-    os.makedirs(os.path.join(HERE, "tables"), exist_ok=True)
-    table = os.path.join(HERE, "tables", f"speed-{args.scheme}.md")
+    os.makedirs(FOLDER, exist_ok=True)
+    table = os.path.join(FOLDER, f"speed-{args.scheme}.md")
     with open(table, "w") as fh:
         fh.write(f"`python studies/speed.py --scheme {args.scheme}"
                  + "".join(f" --set {s}" for s in args.set) + "` (from rest, t = 0)\n\n")
@@ -82,8 +82,7 @@ def main(argv=None):
     ax.set_ylim(bottom=0)
     ax.set_title("Dam break from rest, sphbc bench")
     ax.legend(fontsize=8)
-    os.makedirs(os.path.join(HERE, "figures"), exist_ok=True)
-    png = os.path.join(HERE, "figures", f"speed-{args.scheme}.png")
+    png = os.path.join(FOLDER, f"speed-{args.scheme}.png")
     fig.savefig(png, dpi=120)
     print(f"wrote {png}")
 
