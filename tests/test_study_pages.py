@@ -170,3 +170,15 @@ def test_the_history_rule_keeps_provenance():
     assert not HASH.findall(line) or PROVENANCE.search(line)
     assert HASH.findall("the speed work (496c172)") == ["496c172"]
     assert not HASH.findall("a run of 1234567 steps, decade, 0.602984")
+
+
+def test_readme_results_in_brief_come_from_the_index():
+    """README.md's "Results in brief" table carries the index's headline numbers (the same
+    number rule, the headline block of studies/RESULTS.md as the table)."""
+    readme = (ROOT / "README.md").read_text()
+    section = readme.split("## Results in brief", 1)[1].split("\n## ", 1)[0]
+    index = (STUDIES / "RESULTS.md").read_text()
+    block = index.split("<!-- generated: headline -->", 1)[1].split("<!-- end: headline -->")[0]
+    values = {abs(float(m.group(1))) for m in TABLE_NUMBER.finditer(block)}
+    bad = [n for n in readme_numbers(section) if not matches(n, values)]
+    assert not bad, f"README.md, Results in brief: numbers not in the index's headline: {bad}"
