@@ -1,48 +1,39 @@
 """``adami`` -- the generalized wall boundary condition of Adami, Hu & Adams (2012).
 
 S. Adami, X. Y. Hu, N. A. Adams, "A generalized wall boundary condition for smoothed
-particle hydrodynamics", J. Comput. Phys. 231 (2012) 7057-7075.  The default wall of
-PySPH, SPHinXsys, JAX-SPH and TrixiParticles (whose dam-break runs are this project's
-code-to-code reference).
+particle hydrodynamics", J. Comput. Phys. 231 (2012) 7057-7075.  Theory and the reasons for
+each default: docs/schemes/adami.md; the core's equations: docs/physics.md.
 
 * **Wall particles**: fixed dummy particles in layers filling the kernel support behind
   every wall, on the fluid's lattice continued into the wall
   (:func:`sphbc.wall_particles.wall_lattice`), mass rho0 times their volume (dx^2 on the
   lattice).  They enter the fluid's continuity, momentum and viscosity sums as
   neighbours (the fluid does not act on them; they never move).
-* **Pressure** (their eq. 27): from the fluid particles f within the support of wall
-  particle w,
+* **Pressure** (their eq. 27), from the fluid particles f within the support of wall
+  particle w:
 
       p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf,
 
-  r_wf = x_w - x_f, g = (0, -g) the body force, a_w = 0 (fixed walls).  In still water
-  it continues the hydrostatic gradient into the wall (p_w exceeds the fluid's above it
-  by rho g times the height difference).  A wall particle with no fluid in its support
-  gets p = 0.
-* **Density** from the inverse of the core's Tait equation, rho_w = rho(p_w) (their eq.
-  28 with the same EOS as the fluid), p_w taken >= -B/2 first (below -B the inverse is
-  undefined).
-* **Velocity**: in the viscous terms (the core's artificial viscosity) the wall particle
-  carries 2 v_w - v~_w = -v~_w with v~_w = sum_f v_f W_wf / sum_f W_wf (their eq. 22,
-  no-slip, ``slip = "no-slip"``, the default).  ``"free-slip"``: as in the paper, the
-  viscous interaction of the fluid with the wall is left out (alpha times 0 in the
-  fluid-wall pairs; the wall carries v~ itself, so a laminar viscosity ``nu`` would see
-  almost no velocity difference) -- TrixiParticles' dam break (examples/fluid/
-  dam_break_2d.jl, ``viscosity_wall = nothing``) runs this way.  In continuity the wall's
-  own velocity v_w = 0 (their section 2.3).
+  r_wf = x_w - x_f, g = (0, -g) the body force, a_w = 0 (fixed walls); p = 0 with no fluid
+  in the support.
+* **Density** rho_w from the inverse of the core's EOS (their eq. 28), p_w taken >= -B/2.
+* **Velocity**: in the viscous terms 2 v_w - v~_w = -v~_w, v~_w = sum_f v_f W_wf /
+  sum_f W_wf (their eq. 22, no slip); in continuity the wall's own v_w = 0 (section 2.3).
 
-``pressure_offset`` (not in the paper; TrixiParticles' ``AdamiPressureExtrapolation(;
-pressure_offset)``, "to prevent penetration"): a constant added to p_w where fluid is in
-its support, in units of rho0 g H, so that the wall pushes a fluid particle whose own
-pressure is <= 0 (a thin film, the surge tip), which the paper's wall lets creep
-through.  Default 0.1 (0: the paper's wall), chosen from the sweep in studies/RESULTS.md
-("adami's pressure offset").
+Choices the paper leaves open, with the defaults:
 
-Choices the paper leaves open: the layers' count (enough to fill 2h: three at the
-default h = 1.3 dx), the un-weighted kernel sum of eq. 27 as printed (not a volume
-weighted Shepard sum), and the core's negative-pressure policy applying to p_w as to
-every virtual particle.  Its own wall pressure (``probe_p_scheme``): eq. 27 evaluated at
-the probe point itself.
+* ``slip`` = no-slip (eq. 22 above); free-slip: the viscous fluid-wall interaction left out
+  (alpha times 0 in the fluid-wall pairs, the wall carrying v~ itself), as in the paper
+  and TrixiParticles' dam break.
+* ``pressure_offset`` = 0.1 (not in the paper; TrixiParticles'
+  ``AdamiPressureExtrapolation(; pressure_offset)``): a constant, in units of rho0 g H, added
+  to p_w where fluid is in its support, so that the wall pushes fluid whose own pressure is
+  <= 0 (0: the paper's wall).
+* The layers' count (enough to fill 2h: three at h = 1.3 dx), the un-weighted kernel sum of
+  eq. 27 as printed (not a volume-weighted Shepard sum), and the core's negative-pressure
+  policy applying to p_w as to every virtual particle.
+
+Its own wall pressure (``probe_p_scheme``): eq. 27 evaluated at the probe point itself.
 """
 import numpy as np
 from numba import njit, prange

@@ -1,124 +1,39 @@
 """``liu-shao`` -- repulsive (type 1) and ghost (type 2) virtual particles, Liu & Shao (seed paper).
 
-M. B. Liu, J. R. Shao, "A new solid boundary treatment algorithm for smoothed
-particle hydrodynamics".
+M. B. Liu, J. R. Shao, "A new solid boundary treatment algorithm for smoothed particle
+hydrodynamics" (CITATION.cff).  Theory and the reasons for each default:
+docs/schemes/liu-shao.md; the core's equations: docs/physics.md.
 
-* **Type 1, repulsive particles**, on the wall lines at spacing Delta_d = dx
-  (both ends of each segment included, so a concave corner has one for each
-  wall).  A fluid particle at normal distance y > 0 and tangential distance x
-  from one gets, per unit mass (seed eq. 1)
+* **Type 1, repulsive particles** on the wall lines, spacing Delta_d = dx, counted from the
+  corners (:func:`sphbc.geometry.segment_stations`).  Per unit mass, on a fluid particle at
+  normal distance y > 0 and tangential distance x (seed eq. 1):
 
       F = (coef c0^2 / y) chi f(q) r_ij / |r_ij|,   q = y / (0.75 h),
       chi = 1 - |x| / Delta_d for |x| < Delta_d (else 0),
       f(q) = 2/3 (0 < q <= 2/3), 2q - 1.5q^2 (2/3 < q <= 1), 0.5 (2 - q)^2 (1 < q < 2), 0,
 
-  r_ij from the repulsive particle to the fluid particle, coef = 0.01 (the
-  seed's value, parameter ``coef``).  The chi of neighbouring repulsive
-  particles sum to one along a wall, but their radial directions do not
-  cancel along it: a particle between two of them gets a tangential push of
-  up to about 16 % of the normal force towards the midpoint (tens of g near a
-  wall at H/dx = 40).  ``direction = "normal"`` applies the same magnitude
-  along the wall normal instead (a smooth wall); the default keeps the seed's.
-  Stations lie exactly Delta_d apart counted from the corners
-  (:func:`sphbc.geometry.segment_stations`), on the edges of the fluid lattice's
-  cells (the fluid's columns lie dx/2 between them).
-  The seed writes 0 < x < Delta_d; |x| keeps the force for a particle exactly
-  above a repulsive particle (PHYSICS.md).  At a sharp (convex) edge chi also
-  reaches past the end of the station's face, where a particle's distance y to the
-  face's line can be near 0 and the 1/y force unbounded (1390 g at 0.5 dx beside
-  and 0.01 dx off the line; tests/test_conformance.py has a particle kicked through
-  the floor at 80 m/s).  With ``edge_repulsion = "face"`` (default; not in the seed)
-  an edge station pushes only fluid beside its own face; ``"both-sides"`` is the
-  seed's chi.  Neither this nor ``edge_ghosts`` (below) changes anything in a tank
-  without obstacles.
-* **Type 2, ghost particles**, on the same tangential stations at depths
-  (``ghost_offset`` + k) dx behind the wall, k = 0, 1, ..., down to the kernel
-  support 2h; a tank's (right-angle, concave) corner is filled with the square
-  lattice of the two walls' rows.  That lattice and the corner station's own ghost
-  column overlap by half a column: the kernel-gradient sum sum_j V_j grad W of the
-  corner fluid particle is -0.131/dx along each axis at H/dx = 40 (within 0.001/dx of 0
-  one particle further in).  Giving those ghosts half a mass cuts it to +0.015/dx, but
-  measured no gain (still tank 1.08 % against 1.01 %; dam-break P1 RMS 0.383 probe /
-  0.267 load against 0.339 / 0.302, inside the runs' chaotic spread): the seed's
-  repulsion keeps the fluid 1.28 dx off the walls, so it was not kept.
-  Behind a sharp (convex) edge of an obstacle both faces' rows would fill the solid,
-  twice the mass there: the kernel-gradient sum of a lattice of fluid round the edge
-  reaches 0.58/dx beside it and 0.26/dx 3.5 dx down the face (H/dx = 40).  With
-  ``edge_ghosts = "nearest-face"`` (default; not in the seed) a ghost nearer to another
-  face than to its own is dropped (half mass when as near; faces meeting it at a concave
-  corner excepted), so the solid is filled once -- at most 0.032/dx, at the edge itself --
-  and the rows of an obstacle thinner than the support stop at its middle.
-  ``"both-faces"`` keeps them all.  Effect on the obstacle study: studies/RESULTS.md.
-* **Lattice consistency** (not in the seed; measured).  The fluid starts dx/2 from
-  the wall, so the rows that continue its lattice into the wall lie at depths dx/2,
-  3dx/2, ...  A virtual set with a full-mass row *on* the wall line as well holds an
-  extra half row: the kernel-gradient sum sum_j V_j grad W of a first-row particle is
-  then -0.19/dx instead of 0 (Wendland, h = 1.3 dx), a push of about 2 p / (rho h) off
-  the wall that lifts the first row to ~1 dx and leaves the near-wall pressure low.
-  Defaults: ``ghost_offset = 0.5`` (ghost rows continue the fluid lattice) and
-  ``wall_row_weight = 0`` (type-1 particles repel and carry interpolated values -- the
-  scheme's own wall pressure -- but no mass in the fluid sums).  The seed's picture of
-  both types in the sums is ``wall_row_weight = 1, ghost_offset = 1`` (one square
-  lattice whose first row is the wall line); ``0.5, 1`` is the trapezoid rule.
-  H/dx = 40 hydrostatic RMS error: 3.85 % (1, 1), 1.64 % (0.5, 1), 1.01 % (0, 0.5);
-  studies/RESULTS.md has the dam-break numbers.  Vertex type-1 particles weigh
-  1 - (1 - w)^2 (concave) or w^2 (convex) of a cell.
-* **Start-up** (``startup_tstar``; not in the seed, our choice: a smooth load ramp as
-  explicit codes use against an impulsive start).  At the initial wall distance dx/2 the
-  seed force on the first row is 0.0094 c0^2/dx normal to the wall (150 g at H/dx = 40),
-  which throws the column up at t = 0 (the dam break has no settling phase, and a scheme
-  may not move the fluid in setup).  With ``startup_tstar`` = T* > 0 it is multiplied by
-  0.5 (1 - cos(pi t / T)), T = T* sqrt(H/g), in the force (t = the stage time) and in the
-  wall load (the probe time); the ghosts (``ghost_offset`` unchanged) carry the pressure
-  meanwhile and the first row rises to its stand-off as the force grows.
-  ``startup_guard = "wall-distance"`` ramps only the force up to its value at dx/2; its
-  1/y excess nearer the wall is kept, so that fluid thrown at a wall is still stopped
-  (with ``"none"`` and T* = 2 a conformance-kit launch crossed a wall at t = 0.011 s).
-  Default off: at H/dx = 40 (T* = 0.5) the surge front no longer runs backwards and the
-  hydrostatic error is 0.94 % (1.01 % off), but the common probe's P1 RMS against
-  TrixiParticles rose from 0.171 to 0.191 (0.206, 0.363 with T* 0.25, 1), beyond the runs'
-  spread; the own wall load's fell (0.192 to 0.161).  studies/RESULTS.md.
-* **Field values** of both types (the seed's enhancement): rho and p from the
-  fluid particles within their support by Shepard interpolation or first-order
-  MLS (``interpolation``; MLS falls back to Shepard where its moment matrix is
-  ill-conditioned or its weights amplify noise by more than ``mls_max_gain``,
-  see :mod:`sphbc.interpolation`); ghosts have mass rho0 dx^2, type-1
-  particles ``wall_row_weight`` rho0 dx^2 (above).  Velocity from the Shepard average v~ of the fluid velocity (not
-  extrapolated: MLS-extrapolated velocities drive the near-wall density
-  unstable) by the ``slip`` rule:
-  free-slip v = v~ - 2 (v~ . n) n (normal part reversed, tangential kept),
-  no-slip v = 2 v_w - v~ = -v~ (fixed walls; Morris et al. 1997 style);
-  corner particles take -v~ under both rules.  That velocity enters the viscous
-  terms; in the continuity sum the virtual particles carry the wall's own
-  velocity (``continuity_velocity = "wall"``, as Adami, Hu & Adams 2012,
-  J. Comput. Phys. 231:7057), which halves the compression of a lone front
-  particle hitting a wall: at H/dx = 40 the first dam-break impact peaked at
-  |rho/rho0 - 1| = 0.050 with it and 0.104 with the slip velocity (above the
-  core's 10 % divergence guard) in our trace runs.
+  r_ij from the repulsive to the fluid particle, ``coef`` = 0.01 (the seed's).  |x| in chi
+  (the seed writes 0 < x < Delta_d) keeps the force on a particle right above a station.
+* **Type 2, ghost particles** on the same stations at depths (``ghost_offset`` + k) dx
+  behind the wall down to 2h, mass rho0 dx^2; a right-angle tank corner is filled with the
+  two walls' square lattice.
+* **Values** of both types (the seed's enhancement): rho, p from the fluid by Shepard or MLS
+  (``interpolation`` = shepard; MLS guarded by ``mls_min_det``, ``mls_max_gain``); velocity
+  from the Shepard average v~, free slip v~ - 2 (v~ . n) n or no slip -v~ (``slip`` =
+  free-slip; corner particles -v~), in the viscous terms.
 
-Not in the seed, for comparison: ``sample_at = "mirror"`` interpolates a virtual
-particle's values at its image inside the fluid (a corner particle's image through the
-corner), as Marrone et al. (2011, CMAME 200:1526) do for fixed ghost points, and
-``hydrostatic = true`` adds rho0 g (y_sample - y_virtual) to the pressure so that the
-ghosts continue the hydrostatic gradient into the wall.
-
-Its own wall pressure (``probe_p_scheme``, parameter ``own_pressure``).  Default
-``load``: the force the wall exerts on the fluid, per unit wall length, which is what a
-flush pressure sensor feels (Newton's third law).  Each type-1 station carries its seed
-repulsion on the fluid plus the pressure and viscous pair forces (the core's
-:func:`sphbc.physics.pair_acceleration`) of its row of ghosts (a corner's filling ghosts
-count for both walls' corner stations), along its normal, divided by the spacing dx; a
-probe on a wall takes the hat-weighted value of the two stations beside it (NaN off the
-walls).  Not in the seed: the seed's repulsion carries part of the wall load as a body
-force on the first fluid layer, so the fluid's own pressure next to the wall (what the
-core's Shepard probe reads) is low -- at H/dx = 40 the first layer at P1's height reads
-p* 0.31 against 0.69 / 0.45 in the next two (``python studies/paper_comparison.py wall``).
-Measured: the floor of the still tank carries 0.998 of the water's weight at H/dx = 10
-(tests/test_schemes.py); dam-break P1 RMS against Buchner at H/dx = 40: 0.302 (load)
-against 0.339 (Shepard probe) in ``sphbc compare dambreak``, 0.277 against 0.410 in the wall
-study (``--dt-out 0.02``; the run is chaotic at that level).  ``interpolated``: the
-value a type-1 particle at the probe would get with the scheme's interpolation, reported
-only with ``interpolation = "mls"`` (with Shepard it equals the core's probe value).
+Choices the seed leaves open, with the defaults (this project's, unless marked the seed's):
+``direction`` = radial (the seed's r_ij / |r_ij|) or normal; ``edge_repulsion`` = face (a
+station at a convex edge pushes only fluid beside its own face) or both-sides (the seed's chi);
+``edge_ghosts`` = nearest-face (the solid behind a convex edge filled once) or both-faces;
+``wall_row_weight`` = 0 (type-1 particles repel but carry no mass in the sums) with
+``ghost_offset`` = 0.5 (the ghost rows continue the fluid lattice; the seed's single lattice is
+1 and 1); ``continuity_velocity`` = wall (0 in the continuity sum, Adami et al. 2012) or slip;
+``sample_at`` = self (the seed) or mirror and ``hydrostatic`` = false (variants after Marrone
+et al. 2011); ``startup_tstar`` = 0 (no start-up ramp of the repulsion; T* > 0: a half-cosine
+ramp over t* in [0, T*]) with ``startup_guard`` = wall-distance (only the force up to its value
+at dx/2 ramped); ``own_pressure`` = load (``probe_p_scheme``: the force the wall exerts on the
+fluid per unit length, repulsion plus the ghosts' pair forces) or interpolated (MLS only).
 """
 import numpy as np
 from numba import njit, prange
@@ -363,7 +278,7 @@ class LiuShao:
         vertex_points = []
         corner_points = []  # concave corners; the k-th one's filling ghosts carry station -2 - k
         first_station = 0  # index into the carriers of the segment's first station
-        # quadrature weights of the wall row (trapezoid rule, see the module docstring)
+        # quadrature weights of the wall row (docs/schemes/liu-shao.md, lattice consistency)
         w_line = self.wall_row_weight
         w_concave, w_convex = 1.0 - (1.0 - w_line) ** 2, w_line ** 2
         for wall in sim.walls:
@@ -475,7 +390,7 @@ class LiuShao:
         rho, p = vals[0], vals[1]
         if self.method == SHEPARD:
             u, v = vals[2], vals[3]
-        else:  # velocities always by Shepard (see the module docstring)
+        else:  # velocities always by Shepard (docs/schemes/liu-shao.md)
             u, v = interpolate(self.qx, self.qy, nb, f, [f.u, f.v], sim.h, sim.kernel_id,
                                SHEPARD)[0]
         if self.hydrostatic:

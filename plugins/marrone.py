@@ -2,40 +2,39 @@
 
 S. Marrone, M. Antuono, A. Colagrossi, G. Colicchio, D. Le Touze, G. Graziani,
 "delta-SPH model for simulating violent impact flows", Comput. Methods Appl. Mech. Engrg.
-200 (2011) 1526-1542, section 3 (the solid boundary); their dam break is the one
-published result whose P1 follows Buchner's (../shared/reference/marrone2011_deltaSPH_P1).
+200 (2011) 1526-1542, section 3 (the solid boundary).  Theory and the reasons for each
+default: docs/schemes/marrone.md; the core's equations: docs/physics.md.
 
 * **Ghost points** fixed inside the wall on the fluid's lattice continued into it, in
   layers filling the kernel support (:func:`sphbc.wall_particles.wall_lattice`); no
-  repulsive force.  Each ghost k has an *interpolation node* k' -- its mirror image
-  across its wall line (through the corner point for the ghosts filling a concave
-  corner), inside the fluid.
-* **Values at the node** by first-order MLS from the fluid (:mod:`sphbc.interpolation`,
-  Shepard where the moment matrix is ill-conditioned or the weights amplify noise,
-  ``mls_min_det``, ``mls_max_gain``).
+  repulsive force.  Each ghost k has an *interpolation node* k', its mirror image across its
+  wall line (through the corner point for the ghosts filling a concave corner).
+* **Values at the node** by first-order MLS from the fluid (:mod:`sphbc.interpolation`;
+  Shepard where ``mls_min_det`` or ``mls_max_gain`` say the MLS weights are unsafe).
 * **Pressure** with the hydrostatic correction along the wall normal:
-  p_k = p(k') + rho0 g . (x_k - x_k'), g = (0, -g): a ghost 2d below its node carries the
-  node's pressure plus rho0 g 2d (the paper's p_k = p_k' + 2 rho d g . n written with the
-  vector between the two points, which also holds at corners).
-* **Density** from the inverse of the core's Tait equation of p_k (taken >= -B/2; a
-  choice: the paper's delta-SPH also interpolates rho, which the EOS then ties to p; here
-  p decides).
-* **Velocity** of the node, by MLS (``velocity_interpolation``; Shepard an option), then
-  free slip v_k = v(k') - 2 (v(k') . n) n (default; the paper's choice for the dam break)
-  or no slip v_k = 2 v_w - v(k') = -v(k'); corner ghosts take -v(k') under both.  The
-  ghost's own velocity enters the continuity sum (``continuity_velocity = "ghost"``, as
-  in the paper) or the wall's, 0 (``"wall"``, Adami et al. 2012).
+  p_k = p(k') + rho0 g . (x_k - x_k'), g = (0, -g) (the paper's p_k = p_k' + 2 rho d g . n,
+  written with the vector between the two points, which also holds at corners); 0 where the
+  node has no fluid.
+* **Density** from the inverse of the core's Tait equation of p_k (taken >= -B/2).
+* **Velocity** of the node, then free slip v_k = v(k') - 2 (v(k') . n) n or no slip
+  v_k = 2 v_w - v(k') = -v(k'); corner ghosts take -v(k') under both.
 * **Mass** rho_k times the ghost's cell volume (dx^2 on the lattice).
 
-How it differs from ``liu-shao`` with ``sample_at = mirror, interpolation = mls,
-hydrostatic = true, coef = 0``: there the type-1 stations still carry a (zero) force,
-ghost masses are rho0 dx^2, velocities are always Shepard and the continuity sum sees
-the wall's velocity; here each follows Marrone et al.  (The liu-shao variant with Shepard
-measured P1 RMS 0.476 against Buchner, studies/RESULTS.md.)  Its own wall pressure
-(``probe_p_scheme``): the MLS pressure at the probe point, what Marrone et al. read.
-``pressure_offset`` (not in the paper: TrixiParticles' offset against penetration,
-:func:`sphbc.wall_particles.offset_pressure`) adds a constant to the ghost pressure where
-the image has fluid, in units of rho0 g H, before its density is taken.
+Choices the paper leaves open, with the defaults:
+
+* ``slip`` = free-slip (the paper's choice for the dam break) or no-slip.
+* ``velocity_interpolation`` = mls (as the pressure) or shepard.
+* ``continuity_velocity`` = ghost (the ghost's own velocity in the continuity sum, as in the
+  paper) or wall (0, Adami et al. 2012).
+* ``mls_min_det`` = 1e-4, ``mls_max_gain`` = 2 (the core's MLS guards).
+* ``pressure_offset`` = 0 (not in the paper; TrixiParticles' offset against penetration,
+  :func:`sphbc.wall_particles.offset_pressure`): a constant, in units of rho0 g H, added to
+  the ghost pressure where the node has fluid, before its density is taken.
+* The density follows the pressure (the paper's delta-SPH also interpolates rho, which the
+  EOS then ties to p; here p decides).
+
+Its own wall pressure (``probe_p_scheme``): the MLS pressure at the probe point, what Marrone
+et al. read.
 """
 import numpy as np
 

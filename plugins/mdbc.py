@@ -3,38 +3,35 @@
 A. English, J. M. Dominguez, R. Vacondio, A. J. C. Crespo, P. K. Stansby, S. J. Lind,
 L. Chiapponi, M. Gomez-Gesteira, "Modified dynamic boundary conditions (mDBC) for
 general-purpose smoothed particle hydrodynamics (SPH): application to tank sloshing,
-dam break and fish pass problems", Comp. Part. Mech. 9 (2022) 1-15.  DualSPHysics'
-``Boundary=2`` (its ``KerInteractionMdbcCorrection``).
+dam break and fish pass problems", Comp. Part. Mech. 9 (2022) 1-15; DualSPHysics'
+``Boundary=2``.  Theory and the reasons for each default: docs/schemes/mdbc.md; the core's
+equations: docs/physics.md.
 
 * **Wall particles**: those of ``dbc`` (:func:`sphbc.wall_particles.wall_lattice`,
   fixed, mass rho0 times their volume), entering the fluid sums as neighbours.
-* **Ghost node** of wall particle b: its image x_g mirrored across its wall line into the
-  fluid (through the corner point for the particles filling a concave corner) -- the
-  paper's node "mirrored across the boundary interface", x_g = x_b + 2 d n.
-* **Density at the node** by first-order kernel-corrected interpolation of the fluid
-  (the paper's 3 x 3 system in 2D for rho_g and grad rho_g,
+* **Ghost node** of wall particle b: its image mirrored across its wall line into the fluid,
+  x_g = x_b + 2 d n (through the corner point for the particles filling a concave corner).
+* **Density**: first-order kernel-corrected interpolation of the fluid at the node (the
+  paper's 3 x 3 system in 2D for rho_g and grad rho_g,
   :func:`sphbc.interpolation.corrected_interpolate`), extrapolated back to the particle:
-  rho_b = rho_g + (x_b - x_g) . grad rho_g.  Where |det A| < ``min_det`` (1e-3,
-  DualSPHysics' ``determlimit`` for first order) the Shepard value at the node,
-  rho_b = sum rho_f W V_f / sum W V_f; with no fluid in the node's support rho0.
-  Recomputed from the fluid at every force evaluation (no time-evolving state).
+  rho_b = rho_g + (x_b - x_g) . grad rho_g; the Shepard value at the node,
+  sum rho_f W V_f / sum W V_f, where |det A| < ``min_det``; rho0 with no fluid in the node's
+  support.  Recomputed at every force evaluation (no time-evolving state).
 * **Pressure** from the core's Tait equation of rho_b; no repulsion force.
-* **Minimum density** (``min_density``, default ``"none"``): DualSPHysics stores the
-  extrapolated density as it is (no floor in KerInteractionMdbcCorrection); its
-  symplectic step applies DBC's rho >= rho0 floor to the continuity-updated density of
-  mDBC particles, which only the corrector stage sees (the correction is not re-applied
-  there by default, MdbcCorrector = 0).  ``"rho0"`` floors rho_b at rho0 after every
-  evaluation here.
-* **Velocity**: 0 in the viscous terms and in continuity (DualSPHysics' default
-  SlipMode 1, "DBC vel=0"); alpha of the fluid-wall pairs is the fluid's.
+* **Velocity**: 0 in the viscous terms and in continuity (DualSPHysics' default SlipMode 1);
+  alpha of the fluid-wall pairs is the fluid's.
 
-Choices the paper leaves open: the ghost nodes of deeper layers lie deeper in the fluid
-(2 d from their particle), the gradient carrying the density back over that distance;
-fluid volumes m_f / rho_f; the core's negative-pressure policy applying to p_b; the
-kernel sum threshold (DualSPHysics' MdbcThreshold, default 0) is not used.
-``pressure_offset`` (not in the paper: TrixiParticles' offset against penetration,
-:func:`sphbc.wall_particles.offset_pressure`) adds a constant to p_b where the image has
-fluid, in units of rho0 g H.
+Choices the paper leaves open, with the defaults:
+
+* ``min_det`` = 1e-3 (DualSPHysics' determinant limit for the first-order correction).
+* ``min_density`` = none (the extrapolated density as it is, as DualSPHysics stores it);
+  rho0: rho_b floored at rho0 after every evaluation.
+* ``pressure_offset`` = 0 (not in the paper; TrixiParticles' offset against penetration,
+  :func:`sphbc.wall_particles.offset_pressure`): a constant, in units of rho0 g H, added to
+  p_b where the node has fluid.
+* The nodes of deeper layers lie deeper in the fluid (2 d from their particle); fluid
+  volumes m_f / rho_f; the core's negative-pressure policy applying to p_b; DualSPHysics'
+  kernel-sum threshold (MdbcThreshold, default 0) not used.
 """
 import numpy as np
 

@@ -1,77 +1,37 @@
 """``mirror`` -- ghost particles by mirroring the fluid across the walls.
 
-Libersky, Petschek, Carney, Hipp & Allahdadi (1993), J. Comput. Phys. 109:67-75.
-Before every force evaluation each fluid particle i within the kernel support
-2h of a straight wall segment (through point a with unit normal n into the
-fluid, the particle's projection inside the segment) gets an image
+Libersky, Petschek, Carney, Hipp & Allahdadi (1993), J. Comput. Phys. 109:67-75.  Theory and
+the reasons for each default: docs/schemes/mirror.md; the core's equations: docs/physics.md.
+
+Before every force evaluation each fluid particle i within the kernel support 2h of a
+straight wall segment (through point a with unit normal n into the fluid, the particle's
+projection inside the segment) gets an image
 
     x_g = x_i - 2 ((x_i - a) . n) n,   rho_g = rho_i,  p_g = p_i,  m_g = m_i,
 
-with velocity v_g = v_i - 2 (v_i . n) n (``slip = "free-slip"``, Libersky's
-symmetry condition, the default) or v_g = -v_i (``"no-slip"``, fixed wall).
-At a tank corner (concave as seen from the fluid) a particle within 2h of both
-walls also gets the point image x_g = 2 c - x_i with v_g = -v_i.  Equal
-pressure on both sides imposes dp/dn = 0 at the wall, not the hydrostatic
-gradient (PHYSICS.md).  An obstacle's sharp edge (convex as seen from the
-fluid) has no consistent mirror image: the scheme refuses such geometry.
+with velocity v_g = v_i - 2 (v_i . n) n (``slip`` = free-slip, Libersky's symmetry
+condition) or v_g = -v_i (no-slip, a fixed wall).  At a tank corner (concave as seen from the
+fluid) a particle within 2h of both walls also gets the point image x_g = 2 c - x_i,
+v_g = -v_i.  Equal pressure on both sides imposes dp/dn = 0 at the wall, not the hydrostatic
+gradient (docs/schemes/mirror.md).  A sharp (convex) edge has no consistent
+image: the scheme refuses such geometry.
 
-Continuity (``continuity_velocity``, default ``"image"``): Libersky's images carry their
-image velocity into every sum.  ``"wall"`` uses the wall's own velocity (0) in the
-continuity sum, as Adami, Hu & Adams (2012) do for fixed wall particles; it halves the
-compression of a particle running into a wall, but it is not energy-consistent with the
-image's pressure force, and the still tank is acoustically unstable with it (its
-symmetric horizontal standing wave grows from about 1 % at t* 8 to 43 % of rho0 g H by
-t* 15, the fluid at rest; with ``"image"`` and the defaults the error falls to 0.64 %
-at t* 20).  Mirror images also slide with their particles under free slip, and with
-velocity 0 the front of a column sliding along the floor sees its images slide behind
-it (density rate 0.10 rho0 U / dx, tests/test_schemes.py).  ``"tangential"`` (the wall
-surface's velocity, midway between particle and image) removes that but lets the thin
-surge layer sink into the floor over and over (35 886 reflections in an H/dx 40 run
-with factor 1) with P1 near 0.  Both are kept as options; the viscous terms use the
-image velocity in every case.
+Choices the paper leaves open, with the defaults:
 
-Wall viscosity (``viscosity_factor``, default 20): the artificial viscosity between a
-fluid particle and its images is alpha times this factor (DualSPHysics's
-ViscoBoundFactor, Dominguez et al. 2022, Comput. Part. Mech. 9:867).  Under free slip
-the velocity difference between a particle and its wall image is normal to the wall, so
-the term brakes the approach to the wall and adds no tangential friction.  Why: with
-factor 1 a lone front particle at the tank's bottom-right corner, its wall and corner
-images closing at twice its speed, is compressed past the core's 10 % guard at the first
-impact (H/dx 40: t = 0.594 s, 1 neighbour, 4 m/s) or compressed and then torn past -10 %
-as it turns up the wall (H/dx 20: 0.613 s with factor 10).
-
-Measured (``sphbc run dambreak --scheme mirror --set scheme.viscosity_factor=F
-[--resolution N]``): factor 5 stops H/dx 40 at 0.596 s; 10 completes 40 but stops H/dx 20;
-20 completes H/dx 20, 40 (also with ``--dt-out 0.02``) and 80 with no particle reflected;
-30 completes 40, and 40 completes H/dx 20 to t = 0.9 s.  P1 at H/dx 40 (onset / first
-maximum / RMS against Buchner): factor 10: 2.560 / 0.396 / 0.358; 20: 2.584 / 0.610 /
-0.371; 30: 2.560 / 1.047 / 0.359 (at H/dx 80 with 20: 2.871 / 0.356 / 0.330).  The still
-tank's last snapshot reads 0.79 % with factor 1 and 0.78 % with 20 (``sphbc run
-hydrostatic --scheme mirror``).
-
-Crossing particles (``reflect_crossing``, default on): the pair force between a
-particle and its own image vanishes as they meet (the kernel gradient is zero
-at r = 0), so a particle with little pressure -- the thin tip of a dam-break
-front -- can sink through the wall (at H/dx = 20 the first did so at t = 0.15 s
-and the run diverged at t = 0.62 s).  Under the symmetry condition the image
-of a particle that crossed is a particle entering from the other side, so
-after each step a particle found behind a wall segment is replaced by its
-image: x <- x - 2 d n, v <- its image velocity (free- or no-slip as above).
-The number of such reflections is written as the output attribute
-``mirror_reflections``.
-
-Crossing restitution (``crossing_restitution`` e, default 1): a reflected particle leaves
-with -e times the normal velocity it crossed with (1 is its image's, the symmetry
-condition; e < 1 an inelastic wall collision, as in the particle-collision wall model of
-Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).  Measured on the dam break with the
-earlier defaults (``continuity_velocity = wall``, ``viscosity_factor = 1``, under which the
-H/dx 40 run stopped at 0.696 s, a run-up-sheet particle in tension torn from its image): every
-e in {0.25, 0.5, 0.75, 0.9} completes H/dx = 40 (e = 0 stops at 0.961 s), with 41 841 /
-20 189 / 8 348 / 2 777 reflections and a spiky P1 (first maximum 4.65 / 2.51 / 2.12 / 2.84
-against 0.687); at H/dx = 80 e = 0.5 completes (P1 RMS 0.350 against Buchner, 0.271 against
-Lobovsky; e = 1: 0.300 / 0.163) but e = 0.9 stops at 0.537 s, and at H/dx = 20 e = 0.5
-moves the P1 onset to t* 3.263, outside the +-0.25 of the onset test (e = 1: within).
-So e = 1 stays the default (README findings).
+* ``continuity_velocity`` = image: the images carry their image velocity into every sum
+  (Libersky); wall (0, as Adami et al. 2012 for fixed wall particles) or tangential (the wall
+  surface's velocity, midway between particle and image) in the continuity sum only.
+* ``viscosity_factor`` = 20: the artificial viscosity alpha between a fluid particle and its
+  images is multiplied by this (DualSPHysics' ViscoBoundFactor, Dominguez et al. 2022, Comput.
+  Part. Mech. 9:867).  Under free slip the velocity difference to an image is normal to the
+  wall, so it brakes the approach and adds no tangential friction.
+* ``reflect_crossing`` = true: after each step a particle found behind a wall segment is
+  replaced by its image, x <- x - 2 d n, v <- its reflected velocity (under the symmetry
+  condition the image of a particle that crossed is one entering from the other side); the
+  count is the output attribute ``mirror_reflections``.
+* ``crossing_restitution`` e = 1: the reflected particle leaves with -e times the normal
+  velocity it crossed with (1: its image's; e < 1 an inelastic wall collision, as in the
+  particle-collision wall model of Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).
 """
 import numpy as np
 from numba import njit

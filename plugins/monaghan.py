@@ -1,58 +1,35 @@
 """``monaghan`` -- repulsive wall particles, Monaghan (1994), J. Comput. Phys. 110:399-406.
 
-Wall particles sit on the wall lines at spacing ``spacing_over_dx`` * dx and push a
-fluid particle at distance r < r0 with the Lennard-Jones-like force per unit mass
+Theory and the reasons for each default: docs/schemes/monaghan.md; the core's equations:
+docs/physics.md.
+
+Wall particles sit on the wall lines at spacing ``spacing_over_dx`` * dx and push a fluid
+particle at distance r < r0 with the Lennard-Jones-like force per unit mass
 
     f = D [(r0/r)^p1 - (r0/r)^p2] r_ij / r^2,
 
-r_ij from the wall particle to the fluid particle (Monaghan 1994, eq. 4.1).
-They do not enter the density or momentum sums: the fluid near a wall has a
-truncated kernel and no pressure from the wall, the source of the pressure
-oscillations the seed paper shows.
+r_ij from the wall particle to the fluid particle (Monaghan 1994, eq. 4.1).  They do not
+enter the density or momentum sums: the fluid near a wall has a truncated kernel and no
+pressure from the wall.
 
-Defaults, all parameters: p1 = 12, p2 = 4 (Monaghan 1994); r0 = dx/2, the
-initial fluid-wall distance, so no particle starts inside the range (a larger
-r0 gives (r0/r)^12 = 4096 at t = 0 for r0 = dx); D = 5 g H, the value Monaghan
-(1994) used for his dam break; spacing dx/4 = r0/2, so that between two wall
-particles the nearest one is within 0.71 r0 of any point at height r0/2 and no
-gap opens in the repulsion.
+Choices the paper leaves open, with the defaults:
 
-Optional wall viscosity, ``wall_alpha`` (default 0: Monaghan 1994, no wall term but the
-repulsion).  The viscous part of Monaghan & Kajtar's (2009, Comput. Phys. Commun.
-180:1811) boundary force, -sum_b m_b Pi_ab grad_a W_ab over the wall particles in the
-kernel support, Pi_ab the core's artificial viscosity (``pair_acceleration``) with alpha
-= ``wall_alpha`` and rho_bar = rho_a.  Our choices: each wall particle has m_b = rho0 dx spacing (one fluid
-row's mass per unit wall length), and moves with the fluid particle's tangential
-velocity, v_ab = (v_a . n_b) n_b, so only an approach along the normal is braked (free
-slip, no wall friction; at a corner n_b is the bisector).  The r^-12 wall alone returns a
-particle elastically; with alpha 0.4 the H/dx 80 dam break completes under the core's
-10 % guard (largest |rho/rho0 - 1| 0.040, against 0.136), at the same step count, with
-a smoother wall pressure (``python studies/paper_comparison.py options --scheme monaghan
-[--resolution 80]``, studies/RESULTS.md "monaghan options").
+* ``p1`` = 12, ``p2`` = 4 (Monaghan 1994); ``D_over_gH`` = 5 (D = 5 g H, his dam break's
+  value); ``r0_over_dx`` = 0.5 (r0 = dx/2, the initial fluid-wall distance, so no particle
+  starts inside the range); ``spacing_over_dx`` = 0.25 (dx/4 = r0/2, so no gap opens in the
+  repulsion between two wall particles; it must be < r0_over_dx).
+* ``wall_alpha`` = 0 (off, as Monaghan 1994): optional wall viscosity, the viscous part of
+  Monaghan & Kajtar's (2009, Comput. Phys. Commun. 180:1811) boundary force,
+  -sum_b m_b Pi_ab grad_a W_ab over the wall particles in the support, Pi_ab the core's
+  artificial viscosity with alpha = ``wall_alpha`` and rho_bar = rho_a; each wall particle has
+  m_b = rho0 dx spacing and moves with the fluid particle's tangential velocity,
+  v_ab = (v_a . n_b) n_b, so only an approach along the normal is braked (free slip; at a
+  corner n_b is the bisector).
 
-Its own wall pressure (``probe_p_scheme``): the wall load, i.e. the force (repulsion, and
-the wall viscosity if on) that the wall particles within dx of the probe (hat-weighted)
-exert on the fluid along the wall normal, per unit length -- what a flush sensor would
-feel, since the wall carries the fluid by force, not pressure (Newton's third law; not in
-Monaghan 1994).  The floor of the still tank carries 0.981 of the water's weight with it
-at H/dx = 10 (tests/test_schemes.py).
-
-Known failure (traced with ``studies/trace_divergence.py``): the H/dx = 80 dam break stops
-at t = 0.603 s (with either snapshot interval) when the first impact compresses a
-floor-layer particle next to the right wall to +11.3 %; the r^-12 wall stops the first
-layer abruptly and the stream behind it is compressed by up to u/c0 (water hammer).  The
-largest first-impact compression is 0.096 here at H/dx = 40, 0.061-0.065 for liu-shao.
-Softer exponents do not help: p1, p2 = 4, 2 and 6, 4 stop at 0.601 s too.  It is the
-core's 10 % guard on a transient, not an instability: with ``--set max_density_change=0.2``
-the H/dx = 80 run completes, and |rho/rho0 - 1| passes 0.10 on 14 steps within 1.4 ms.  At
-H/dx = 40 the defaults complete with 4 % of the guard to spare; D = 1 or 20 g H, p1, p2 = 6, 4
-or 4, 2 and spacing dx/8 each stop at 0.61-0.62 s; at H/dx = 80 each stops by 0.607 s.
-With the guard at 20 % all of them complete at both resolutions; the best P1 RMS
-against Buchner is 0.36.  A stiffer fluid, ``--set c0_factor=25`` (or 30), lets the
-defaults complete at both under the 10 % guard (H/dx 80 peak 0.096 / 0.078), at 1.23 / 1.47
-times the steps and with a rougher wall pressure (``python studies/paper_comparison.py
-options --scheme monaghan [--resolution 80]``, studies/RESULTS.md); so does
-``--set scheme.wall_alpha=0.4`` (above).
+Its own wall pressure (``probe_p_scheme``, not in Monaghan 1994): the wall load, the force
+(repulsion, and the wall viscosity if on) that the wall particles within dx of the probe
+(hat-weighted) exert on the fluid along the wall normal, per unit length -- what a flush
+sensor would feel, since this wall carries the fluid by force, not pressure.
 """
 import numpy as np
 from numba import njit, prange

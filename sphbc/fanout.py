@@ -242,8 +242,8 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
 CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
 # dask's nanny sets MALLOC_TRIM_THRESHOLD_ and OMP_NUM_THREADS = 1 in its workers (and in
 # the process that starts them); the first turns off glibc's adaptive mmap threshold, so
-# every large temporary array is mapped and unmapped again (a dam break at H/dx 40 ran
-# 1.7x slower, studies/RESULTS.md), the second is numba's business (each run sets it)
+# every large temporary array is mapped and unmapped again, which slows a run that makes
+# temporaries every step; the second is numba's business (each run sets it)
 NANNY_ENVIRON = {"MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
 UNSET_IN_WORKERS = ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")
 # a worker's statistical profiler samples the run's thread every 10 ms and its event loop

@@ -1,11 +1,11 @@
 """One-pass reductions over the fluid state that the step needs (numba).
 
-The time-step bound (largest speed and acceleration) and the divergence guard each read
-every particle once per step; as numpy expressions they cost a temporary array and a
-dispatch per operation (their gain is in studies/RESULTS.md, "Speed").  The loops below
-do the same float operations element by element (numba contracts no multiply-add), and a
-maximum does not depend on the order it is taken in, so they return the numpy
-expressions' values to the bit (tests/test_fieldscan.py).
+The time-step bound (largest speed and acceleration, docs/physics.md "Time step") and the
+divergence guard read every particle once per step; as numpy expressions they would cost a
+temporary array and a dispatch per operation.  The loops below do the same float operations
+element by element (numba contracts no multiply-add), and a maximum does not depend on the
+order it is taken in, so they return the numpy expressions' values to the bit
+(tests/test_fieldscan.py).
 """
 import numpy as np
 from numba import njit

@@ -37,16 +37,20 @@ two-stage integrators ``pc`` and ``symplectic``; with ``leapfrog`` the fluid is 
 moved and predicted with the rates of the previous step, ``sphbc_boundary_integrate``
 stage 0 follows, then one evaluation and stage 1)::
 
-    sphbc_boundary_update       (refresh virtual particles from the fluid)
+    sphbc_boundary_update       (first in each evaluation: refresh virtual particles from
+                                 the fluid; sim.fluid_grid is built at its first use)
     sphbc_boundary_sources      (virtual particles entering the fluid sums)
     pair lists kept or rebuilt  (fluid-fluid and fluid-virtual, sphbc.verlet)
     fluid sums                  (continuity, momentum, viscosity, delta-SPH)
     sphbc_boundary_forces       (wall accelerations added in place)
-    gravity, integration
+    gravity, integration of the fluid
     sphbc_boundary_integrate    (the scheme's own state, same stage and dt)
-    equation of state
+    equation of state           (after the final stage: settling damping and density
+                                 re-initialisation first)
     sphbc_boundary_correct      (once per step, after the final stage)
-    sphbc_step_end              (observers)
+    divergence guard, sphbc_step_end (observers)
+
+The physics of each line is explained in docs/physics.md.
 """
 import pluggy
 
@@ -95,10 +99,12 @@ def sphbc_boundary_setup(sim):
 def sphbc_boundary_update(sim):
     """Refresh the virtual particles before every force evaluation.
 
-    Called after the fluid neighbour search, with ``sim.fluid`` at the
-    stage being evaluated.  A scheme may create, move, resize or fill its
-    virtual particles (e.g. interpolate rho, p, u, v from the fluid with
-    :func:`sphbc.interpolation.interpolate`).  Must not change ``sim.fluid``.
+    Called first in each evaluation, with ``sim.fluid`` at the stage being evaluated:
+    before :func:`sphbc_boundary_sources` and before the core keeps or rebuilds the fluid
+    sums' pair lists.  ``sim.fluid_grid`` (the fluid at this stage) is made at its first
+    use, so a query of it here is this stage's neighbour search.  A scheme may create,
+    move, resize or fill its virtual particles (e.g. interpolate rho, p, u, v from the
+    fluid with :func:`sphbc.interpolation.interpolate`).  Must not change ``sim.fluid``.
     Return value ignored.
     """
 

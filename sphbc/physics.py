@@ -1,9 +1,11 @@
-"""The WCSPH rates of change of the fluid (numba), PHYSICS.md's formulas.
+"""The WCSPH rates of change of the fluid (numba); the equations are explained in
+docs/physics.md ("Continuity and density diffusion", "Momentum").
 
 For fluid particle i and neighbours j (fluid or virtual), with
 r_ij = r_i - r_j, grad_i W_ij = W'(r) r_ij / r and V_j = m_j / rho_j:
 
-* continuity: drho_i/dt = sum_j m_j v_ij . grad_i W_ij + D_i;
+* continuity: drho_i/dt = sum_j m_j v_ij . grad_i W_ij + D_i (a virtual set's ``uc``,
+  ``vc``, when given, in place of its u, v here);
 * momentum: dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
   + laminar term (+ gravity and wall forces, added by the caller);
 * artificial viscosity (Monaghan 1992): Pi_ij = -alpha c0 mu_ij / rho_bar when
@@ -12,22 +14,28 @@ r_ij = r_i - r_j, grad_i W_ij = W'(r) r_ij / r and V_j = m_j / rho_j:
   ((rho_i + rho_j)(r^2 + 0.01 h^2));
 * delta-SPH density diffusion (Molteni & Colagrossi 2009), fluid-fluid pairs only:
   D_i = delta h c0 sum_j 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / r^2 V_j,
-  where, with ``delta_hydrostatic``, rho^H_ji = rho0 [(1 + rho0 g (y_i - y_j)/B)^(1/7) - 1]
-  removes the hydrostatic density difference so that still water is left
-  alone (Fourtakas et al. 2019, Comput. Fluids 190:346); without it rho^H = 0.
-  Used to first order, rho^H_ji = rho0 g (y_i - y_j) / c0^2 (relative error
-  below 1e-3 within the kernel support at c0 >= 10 sqrt(gH)).
+  where, with ``delta_hydrostatic``, rho^H_ji = rho0 g (y_i - y_j) / c0^2 removes the
+  hydrostatic density difference so that still water is left alone (Fourtakas et al.
+  2019, Comput. Fluids 190:346; the first-order form of rho0 [(1 + rho0 g (y_i - y_j)/B)^(1/7)
+  - 1], within 1e-3 of it inside the kernel support at c0 >= 10 sqrt(gH)); without it
+  rho^H = 0.
 
-The fluid neighbours are found inside the loop from the cell grid (no stored
-lists): ``fgrid`` and ``vgrid`` are the (x0, y0, cell, ncx, ncy, cell_start,
-order) tuples of :class:`sphbc.neighbours.CellGrid` for the fluid and the
-virtual particles.  Each source set is first copied into its cell order, so a
-row of three cells is read as one contiguous run; the neighbours are visited in
-the same order as in a cell-by-cell walk, so the sums do not change by a bit.
+Fluid-fluid pair terms are antisymmetric, so they conserve linear momentum.  Virtual
+particles act on the fluid through the same terms but the fluid does not act back on them.
 
-Fluid-fluid pair terms are antisymmetric, so they conserve linear momentum.
-Virtual particles act on the fluid through the same terms but the fluid does
-not act back on them.
+Two implementations of the same sums:
+
+* :func:`fluid_rates_listed` is the one the solver runs (:meth:`sphbc.solver.Simulation.
+  evaluate_rates`): over the Verlet pair lists of :class:`sphbc.verlet.PairLists`, each
+  fluid-fluid pair evaluated once for both of its particles (:func:`_fluid_pairs`), the
+  fluid-virtual pairs from their own lists.  Its sums differ from the plain ones by
+  round-off only (the pair-once grouping).
+* :func:`fluid_rates` is the plain reference: each fluid particle scans the 3 x 3 cells of
+  the cell grid around it (``fgrid``, ``vgrid``: the (x0, y0, cell, ncx, ncy, cell_start,
+  order) tuples of :class:`sphbc.neighbours.CellGrid`; no stored lists) and visits every pair
+  from both sides.  tests/test_physics.py checks it against the formulas summed over every
+  pair, tests/test_verlet.py the listed sums against it and those formulas, and the kit
+  (:mod:`sphbc.testing`) uses it for the fluid-fluid part of a scheme's check.
 """
 import numpy as np
 from numba import njit, prange
@@ -121,7 +129,10 @@ def _in_cell_order(order, x, y, u, v, uc, vc, rho, p, m):
 def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vgrid,
                 h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta, delta_hydrostatic,
                 wall_pushes_only, drho, ax, ay):
-    """Fill drho, ax, ay (arrays of the fluid's length) with the sums above.
+    """Fill drho, ax, ay (arrays of the fluid's length) with the sums above: the plain
+    cell-scan reference (module docstring).  Each source set is first copied into its cell
+    order, so that a row of three cells is read as one contiguous run; the neighbours are
+    visited in the order of a cell-by-cell walk, so the sums are those of that walk to the bit.
 
     ``vuc``, ``vvc``: the virtual particles' velocity in the continuity sum
     (``vu``, ``vv`` enter the viscous terms).
