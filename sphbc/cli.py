@@ -1,7 +1,9 @@
-"""Command line: sphbc schemes | run | compare | sweep | bench | plot | export (``sphbc --help``).
+"""Command line: sphbc schemes | run | compare | sweep | bench | plot | export | reference
+(``sphbc --help``).
 
 Errors a user can cause (bad values, unknown names, broken plugins) print one line
-``sphbc: error: ...`` and exit with status 2; no traceback.
+``sphbc: error: ...`` and exit with status 2; no traceback.  A download that fails
+(``sphbc reference fetch``) exits with status 1.
 """
 import argparse
 import math
@@ -141,6 +143,15 @@ def cmd_plot(args):
     return 0
 
 
+def cmd_reference(args):
+    from .reference.fetch import fetch, listing
+    if args.action == "list":
+        print(listing())
+        return 0
+    fetch(args.names)
+    return 0
+
+
 def cmd_export(args):
     from .export import export_vtk
     for path in export_vtk(args.file, args.vtk):
@@ -238,6 +249,18 @@ def build_parser():
                             "series for ParaView (.vtu per snapshot, .pvd collection)")
     export.add_argument("file")
     export.add_argument("--vtk", required=True, metavar="DIR", help="output folder")
+    ref = sub.add_parser("reference", help="the published series the metrics compare "
+                         "against: list them, fetch them from their public sources",
+                         description="fetch: download series from their pinned public "
+                         "sources, convert and verify them, into SPHBC_REFERENCE_DIR when "
+                         "set, else the user cache (README, Reference data).  list: every "
+                         "series, its source, licence and whether it is present.")
+    ref_sub = ref.add_subparsers(dest="action", required=True, metavar="ACTION")
+    fetch = ref_sub.add_parser("fetch", help="download, convert and verify series (default: "
+                               "all that are pinned)")
+    fetch.add_argument("names", nargs="*", metavar="NAME",
+                       help="series file names, e.g. buchner2002_P1.csv (.csv optional)")
+    ref_sub.add_parser("list", help="every series: source, licence, present or not")
     return parser
 
 
@@ -254,6 +277,8 @@ def main(argv=None):
         if args.command == "bench":
             from .bench import main as bench_main
             return bench_main(args)
+        if args.command == "reference":
+            return cmd_reference(args)
         if args.command in ("plot", "export"):
             if not os.path.exists(args.file):
                 raise SphbcError(f"file {args.file!r} does not exist")
@@ -261,7 +286,7 @@ def main(argv=None):
         return cmd_run(args)
     except SphbcError as exc:
         print(f"sphbc: error: {exc}", file=sys.stderr)
-        return 2
+        return getattr(exc, "exit_status", 2)
     except OSError as exc:  # e.g. an output path that cannot be written
         print(f"sphbc: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
               file=sys.stderr)

@@ -1,61 +1,17 @@
-"""Measurements on output datasets (PHYSICS.md's definitions).  Inputs are xarray
-Datasets written by sphbc (one run); all results are plain floats."""
+"""Measurements on output datasets (their definitions: docs/physics.md, Measurements).
+Inputs are xarray Datasets written by sphbc (one run); all results are plain floats.
+The reference-series lookup (:mod:`sphbc.reference`) is re-exported here, where the
+studies and notebooks have always found it."""
 import json
-import logging
 import math
-import os
-from importlib import resources
-from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from .geometry import Wall, distance_to_walls, inside_obstacles, tank
-
-# The series this project extracted itself ship with the package (sphbc/reference, package
-# data).  The experiments and published curves taken from other repositories are never
-# redistributed: they are read from SPHBC_REFERENCE_DIR, by default ../shared/reference
-# beside the checkout when the package runs from one.
-REFERENCE_DIR = Path(str(resources.files("sphbc") / "reference"))
-_CHECKOUT = Path(__file__).resolve().parent.parent
-REFERENCE_ENV = "SPHBC_REFERENCE_DIR"
-
-
-def shared_reference_dir():
-    """SPHBC_REFERENCE_DIR, else ../shared/reference beside the checkout, else None."""
-    if os.environ.get(REFERENCE_ENV):
-        return Path(os.environ[REFERENCE_ENV]).expanduser()
-    beside = _CHECKOUT.parent / "shared" / "reference"
-    return beside if (_CHECKOUT / "pyproject.toml").is_file() and beside.is_dir() else None
-
-
-SHARED_REFERENCE_DIR = shared_reference_dir()  # as at import; reference_path reads it anew
-
-
-def reference_path(name):
-    """The file of reference series ``name`` (the package's own, else the reference
-    directory), or None where neither has it."""
-    for folder in (REFERENCE_DIR, shared_reference_dir()):
-        if folder is not None and (folder / name).is_file():
-            return folder / name
-    return None
-
-
-ABSENT = "reference absent"
-_absent_said = set()
-
-
-def reference_absent(name):
-    """Say once per process, in one line on stderr, that series ``name`` was not found;
-    return the text that stands in the metrics table instead of a number."""
-    if name not in _absent_said:
-        _absent_said.add(name)
-        where = shared_reference_dir()
-        logging.getLogger("sphbc").warning(
-            f"sphbc: {ABSENT}: {name} (not in the package or in "
-            f"{REFERENCE_ENV}={where or 'unset'}): left out of metrics and figures")
-    return ABSENT
-
+from .reference import (ABSENT, REFERENCE_ENV, read_reference, reference_absent,  # noqa: F401
+                        reference_path, required_reference)
+from .reference import PACKAGE_DIR as REFERENCE_DIR  # noqa: F401
 
 # TrixiParticles' own WCSPH result at P1's height (0.160 m), by H/dx (studies/RESULTS.md)
 TRIXIPARTICLES_P1 = {n: f"trixiparticles_WCSPH_H{n}_S4.csv" for n in (40, 80)}
@@ -170,26 +126,6 @@ def time_mean(t, p, t0, t1, step=1e-3):
     return float(np.mean(np.interp(grid, t[order], p[order])))
 
 
-def required_reference(name):
-    """The series ``name`` read, for a study that cannot go on without it: a missing file
-    stops the script with one line naming it and where it was looked for."""
-    path = reference_path(name)
-    if path is None:
-        raise SystemExit(f"sphbc: error: {ABSENT}: {name} (not in the package or in "
-                         f"{REFERENCE_ENV}={shared_reference_dir() or 'unset'}); point "
-                         f"{REFERENCE_ENV} at the reference series (README, Reference data)")
-    return read_reference(path)
-
-
-def read_reference(path):
-    """Read a reference CSV with '#' provenance header lines; returns {column: array}."""
-    with open(path) as fh:
-        lines = [ln.strip() for ln in fh if ln.strip() and not ln.startswith("#")]
-    names = lines[0].split(",")
-    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    return {n: data[:, k] for k, n in enumerate(names)}
-
-
 @njit(cache=True)
 def _plane_residuals(x, y, p, near, start, index, dx, out, fallback):
     """For each particle i = near[q] (neighbours index[start[q]:start[q + 1]]): p_i minus
@@ -259,10 +195,10 @@ def _plane_residual_lstsq(x, y, p, i, j, dx):
 
 
 def near_wall_roughness(ds, t0, t1, band=3.0, radius=2.0):
-    """Near-wall pressure roughness (PHYSICS.md): RMS over snapshots t0 <= t <= t1 and over
-    fluid particles within ``band`` dx of a wall of (p_i - a) / (rho0 g H), a the value at
-    x_i of the plane fitted by weighted least squares to the neighbours j != i within
-    ``radius`` dx, weights (1 - d/(2 dx))^4 (1 + 2 d/dx).  Particles with fewer than three
+    """Near-wall pressure roughness (docs/physics.md): RMS over snapshots t0 <= t <= t1
+    and over fluid particles within ``band`` dx of a wall of (p_i - a) / (rho0 g H), a the
+    value at x_i of the plane fitted by weighted least squares to the neighbours j != i
+    within ``radius`` dx, weights (1 - d/(2 dx))^4 (1 + 2 d/dx).  Particles with fewer than three
     neighbours are skipped.  Returns (roughness, number of residuals)."""
     from .neighbours import find_neighbours
     g, H, rho0 = _g_h(ds)

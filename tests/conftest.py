@@ -144,3 +144,30 @@ def study_script():
         return module
 
     return load
+
+
+def needs_reference(name):
+    """The path of reference series ``name``, or a skip naming the command that fetches
+    it (a clone with no ../shared/reference beside it and nothing fetched)."""
+    from sphbc import reference
+    path = reference.reference_path(name)
+    if path is None:
+        pytest.skip(f"reference series {name} absent: `sphbc reference fetch {name}` "
+                    "downloads it")
+    return path
+
+
+@pytest.fixture
+def no_reference(tmp_path, monkeypatch):
+    """No reference series but the package's own: SPHBC_REFERENCE_DIR an empty folder (the
+    returned path), the fetch cache an empty folder, the checkout's ../shared not read, and
+    the once-per-process 'reference absent' memory cleared."""
+    from sphbc import reference
+    empty = tmp_path / "reference-dir"
+    empty.mkdir()
+    monkeypatch.setenv("SPHBC_REFERENCE_DIR", str(empty))
+    monkeypatch.setenv("SPHBC_REFERENCE_NO_CHECKOUT", "1")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache-home"))
+    monkeypatch.delenv("SPHBC_REFERENCE_MIRROR", raising=False)
+    monkeypatch.setattr(reference, "_absent_said", set())
+    return empty

@@ -107,21 +107,21 @@ def test_help_is_plain_text(capsys):
         cli.main(["--help"])
     out = capsys.readouterr().out
     assert "``" not in out and ":func:" not in out
-    for command in ("schemes", "run", "compare", "plot", "export"):
+    for command in ("schemes", "run", "compare", "plot", "export", "reference"):
         assert command in out
 
 
-def test_reference_absent_is_said_in_one_line_and_in_the_table(tmp_path, monkeypatch, caplog):
-    """With SPHBC_REFERENCE_DIR pointing at an empty folder, Buchner's and Lobovsky's metrics
-    read 'reference absent' (the package's own TrixiParticles series is still found)."""
+def test_reference_absent_is_said_in_one_line_and_in_the_table(no_reference, caplog):
+    """With no reference series reachable (SPHBC_REFERENCE_DIR an empty folder, an empty
+    fetch cache, the checkout's ../shared not read), Buchner's and Lobovsky's metrics read
+    'reference absent' (the package's own TrixiParticles series is still found)."""
     ds = sphbc.run("dambreak", scheme="mirror", resolution=10, t_end=0.05, progress=False)
-    monkeypatch.setenv("SPHBC_REFERENCE_DIR", str(tmp_path))
-    monkeypatch.setattr(metrics, "_absent_said", set())
     assert metrics.reference_path("trixiparticles_WCSPH_H40_S4.csv") is not None
     with caplog.at_level(logging.WARNING, logger="sphbc"):
         row = study.run_metrics(ds)
         study.run_metrics(ds)
     assert row["P1_rms_2_5.6"] == metrics.ABSENT and row["P1_rms_lobovsky"] == metrics.ABSENT
     said = [r.getMessage() for r in caplog.records]
-    assert len([m for m in said if "buchner2002_P1.csv" in m]) == 1
+    buchner, = [m for m in said if "buchner2002_P1.csv" in m]
+    assert "sphbc reference fetch buchner2002_P1.csv" in buchner
     assert all("\n" not in m for m in said)

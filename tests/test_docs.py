@@ -17,9 +17,9 @@ MAX_SCHEME_DOCSTRING_LINES = 40
 BUILTIN_SCHEMES = ("liu-shao", "mirror", "monaghan", "adami", "dbc", "mdbc", "marrone")
 # The outside notes' file name, spelt so that this file does not mention it itself.
 OUTSIDE_NOTES = "PHYSICS" + ".md"
-# Files that still cite the outside notes and are being rewritten by others; empty this tuple
-# once they cite docs/physics.md instead.
-STILL_CITING_OUTSIDE_NOTES = ("studies/RESULTS.md", "sphbc/metrics.py")
+# Files allowed to cite the outside notes: none (the project explains its physics in
+# docs/physics.md).
+STILL_CITING_OUTSIDE_NOTES = ()
 LINK = re.compile(r"\]\(([^)\s]+)\)")
 
 

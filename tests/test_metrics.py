@@ -7,6 +7,7 @@ import xarray as xr
 from hypothesis import given
 from hypothesis import strategies as st
 
+from conftest import needs_reference
 from sphbc import metrics
 
 G, H, RHO0, DX = 9.81, 0.6, 1000.0, 0.03
@@ -107,20 +108,20 @@ SHARED = ("buchner2002_P1.csv", "buchner2002_P2.csv", "marrone2011_deltaSPH_P1.c
           "martin_moyce1952_surge_a1p125in.csv", "decourcy2024_SPH_P4.csv")
 
 
-def test_shared_reference_read_in_place():
-    """The series taken from other repositories are read from ../shared/reference beside the
-    checkout (never committed: none of them is in studies/reference)."""
+def test_other_repositories_series_are_not_in_the_package():
+    """The series taken from other repositories are never committed (none of them is in
+    sphbc/reference): they are fetched (``sphbc reference fetch``) or read from
+    ../shared/reference beside a checkout."""
     for name in SHARED:
         assert not (metrics.REFERENCE_DIR / name).exists(), name
-        assert metrics.reference_path(name) == metrics.SHARED_REFERENCE_DIR / name, name
     assert metrics.reference_path("no_such_series.csv") is None
 
 
-@pytest.mark.parametrize("path", sorted(metrics.REFERENCE_DIR.glob("*.csv"))
-                         + [metrics.SHARED_REFERENCE_DIR / n for n in SHARED],
-                         ids=lambda p: p.name)
-def test_reference_files_keep_their_provenance_and_parse(path):
+@pytest.mark.parametrize("name", sorted(p.name for p in metrics.REFERENCE_DIR.glob("*.csv"))
+                         + list(SHARED))
+def test_reference_files_keep_their_provenance_and_parse(name):
     """Every reference curve starts with '#' lines naming its source, and reads as numbers."""
+    path = needs_reference(name)
     header = [ln for ln in path.read_text().splitlines() if ln.startswith("#")]
     assert header and path.read_text().startswith("#"), f"{path.name}: no provenance header"
     assert any("source" in ln.lower() for ln in header), f"{path.name}: header names no source"

@@ -4,6 +4,8 @@ from pathlib import Path
 
 import pytest
 
+from sphbc import reference
+
 NOTEBOOK = Path(__file__).resolve().parent.parent / "studies" / "first_hour.ipynb"
 
 
@@ -19,4 +21,7 @@ def test_first_hour_notebook_runs(tmp_path):
     images = [o for o in outputs if "image/png" in o.get("data", {})]
     assert len(images) == 2  # the P1 plot and the pressure field
     text = "".join(o.get("text", "") for o in outputs)
-    assert "reference absent" not in text  # the checkout's ../shared/reference is found
+    if reference.reference_path("buchner2002_P1.csv") is None:  # nothing fetched or beside
+        assert "`sphbc reference fetch buchner2002_P1.csv` downloads it" in text
+    else:
+        assert "reference absent" not in text

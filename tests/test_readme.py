@@ -7,6 +7,7 @@ synopses (placeholders in capitals or brackets), the test command itself, the st
 (minutes each; studies/RESULTS.md) and the example plugin's lines (tests/test_example_plugin.py).
 docs/plugins.md's python blocks run in tests/test_plugin_guide.py.
 """
+import contextlib
 import re
 import shlex
 from pathlib import Path
@@ -16,8 +17,8 @@ from sphbc import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
-SETUP = ('pip install -e ".[test]" && sphbc compare dambreak --schemes monaghan,liu-shao,mirror '
-         '--workers 3',
+SETUP = ('pip install -e ".[test]" && sphbc reference fetch && sphbc compare dambreak '
+         '--schemes monaghan,liu-shao,mirror --workers 3',
          "python -m pytest -q")
 SKIP = {"synopsis": re.compile(r"\[|\b(CASE|FILE|DIR|NAME|HOST)\b|my_case\.toml"),
         "the test command": re.compile(r"python -m pytest"),
@@ -73,14 +74,26 @@ def test_readme_links_exist():
 
 
 def test_every_command_line_runs(tmp_path, monkeypatch, capsys):
-    """In order, in one folder (so ``sphbc plot run.nc`` finds the run before it)."""
+    """In order, in one folder (so ``sphbc plot run.nc`` finds the run before it).
+    ``sphbc reference fetch`` downloads from the loopback stand-in of the sources
+    (tests/upstream_mirror.py) into a temporary SPHBC_REFERENCE_DIR; without
+    ../shared/reference to serve from, that line is left out."""
+    from upstream_mirror import SHARED, Mirror, upstream_files
     monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("SPHBC_REFERENCE_DIR", str(tmp_path / "reference"))
     lines = command_lines()
     assert any(ln.startswith("sphbc run") for ln in lines), lines
-    for line in lines:
-        argv = shlex.split(line)
-        assert argv[0] == "sphbc", line
-        assert cli.main(argv[1:]) == 0, (line, capsys.readouterr().err)
+    assert any(ln.startswith("sphbc reference fetch") for ln in lines), lines
+    with contextlib.ExitStack() as stack:
+        if SHARED.is_dir():
+            mirror = stack.enter_context(Mirror(upstream_files()))
+            monkeypatch.setenv("SPHBC_REFERENCE_MIRROR", mirror.base)
+        for line in lines:
+            if line.startswith("sphbc reference fetch") and not SHARED.is_dir():
+                continue
+            argv = shlex.split(line)
+            assert argv[0] == "sphbc", line
+            assert cli.main(argv[1:]) == 0, (line, capsys.readouterr().err)
 
 
 def test_readme_python_blocks_run(tmp_path, monkeypatch):

@@ -18,7 +18,7 @@ from sphbc import api, cli, metrics
 from sphbc.eos import density_array
 from sphbc.errors import PluginError
 
-from conftest import SCHEMES, Finding, known_finding
+from conftest import SCHEMES, Finding, known_finding, needs_reference
 
 
 # ------------------------------------------------------------------ discovery
@@ -453,15 +453,12 @@ def test_dam_break_impact_onset(dam_break, request):
         assert abs(onset - 2.49) <= 0.25, f"onset t* = {onset:.3f}"
 
 
-LOBOVSKY_S4 = metrics.reference_path("lobovsky2014_H300_sensor4.csv")
-
-
 def test_dam_break_impact_onset_lobovsky(dam_break):
     """P1's height scaled is Lobovsky et al.'s (2014) sensor 4 (80 mm at H = 0.3 m, y/H =
     0.267): the impact onset there (2.754 in his experiment) within +-0.25, the issue's
     tolerance at H/dx = 20.  It would fail for an onset at Buchner's 2.49."""
+    ref = metrics.read_reference(needs_reference("lobovsky2014_H300_sensor4.csv"))
     _, ds = dam_break
-    ref = metrics.read_reference(LOBOVSKY_S4)
     expected = metrics.impact_onset(ref["t_nd"], ref["p_nd"])
     assert abs(expected - 2.754) < 0.005  # the reference file is the one described
     t, p = metrics.probe_series(ds, "P1")

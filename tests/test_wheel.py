@@ -1,8 +1,9 @@
 """The package as a user installs it: a wheel built from the source tree, installed into a
 temporary venv and checked from a temporary directory (so the source tree is not on
-sys.path).  It finds its own reference series, computes the Buchner metrics with
-SPHBC_REFERENCE_DIR set and says "reference absent" without it, has no top-level
-``plugins`` and answers ``sphbc --version``.
+sys.path).  It finds its own reference series, fetches Buchner's and Lobovsky's series with
+``sphbc reference fetch`` from a loopback stand-in of their sources
+(tests/upstream_mirror.py) and computes the Buchner metrics, says "reference absent"
+without them, has no top-level ``plugins`` and answers ``sphbc --version``.
 
 The dependencies are not reinstalled: the venv reads them from this interpreter's
 site-packages through a .pth line (the editable install's finder there is not loaded: a
@@ -16,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import sysconfig
+import tempfile
 import textwrap
 from pathlib import Path
 
@@ -23,6 +25,7 @@ import pytest
 
 import sphbc
 from sphbc import metrics
+from upstream_mirror import SHARED, Mirror, upstream_files
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = ("pyproject.toml", "README.md", "sphbc", "plugins")
@@ -90,9 +93,15 @@ def short_dambreak(tmp_path_factory):
 
 
 def _env(**extra):
+    """The environment of the wheel's commands: no reference folder, mirror or checkout of
+    this process; an empty user cache."""
     env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", metrics.REFERENCE_ENV, "VIRTUAL_ENV")}
-    return {**env, **extra}
+           if k not in ("PYTHONPATH", "VIRTUAL_ENV", "SPHBC_REFERENCE_DIR",
+                        "SPHBC_REFERENCE_MIRROR", "SPHBC_REFERENCE_NO_CHECKOUT")}
+    return {**env, "XDG_CACHE_HOME": str(CACHE_HOME), **extra}
+
+
+CACHE_HOME = Path(tempfile.mkdtemp(prefix="sphbc-wheel-cache-"))
 
 
 def _check(installed, data, **env):
@@ -103,11 +112,22 @@ def _check(installed, data, **env):
     return json.loads(done.stdout.splitlines()[-1]), done.stderr
 
 
-def test_wheel_finds_its_data_and_the_reference_dir(installed, short_dambreak):
-    shared = metrics.shared_reference_dir()
-    if shared is None:
-        pytest.skip("no ../shared/reference beside the checkout and no SPHBC_REFERENCE_DIR")
-    got, err = _check(installed, short_dambreak, SPHBC_REFERENCE_DIR=str(shared))
+def test_wheel_fetches_the_experiments_and_computes_the_buchner_metrics(
+        installed, short_dambreak, tmp_path):
+    if not SHARED.is_dir():
+        pytest.skip("no ../shared/reference beside the checkout to serve the sources from")
+    python, bin_dir, work = installed
+    folder = tmp_path / "fetched"
+    with Mirror(upstream_files()) as mirror:
+        done = subprocess.run(
+            [bin_dir / "sphbc", "reference", "fetch", "buchner2002_P1",
+             "lobovsky2014_H300_sensor4.csv"], cwd=work, capture_output=True, text=True,
+            env=_env(SPHBC_REFERENCE_DIR=str(folder), SPHBC_REFERENCE_MIRROR=mirror.base),
+            timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in folder.iterdir()) == ["buchner2002_P1.csv",
+                                                        "lobovsky2014_H300_sensor4.csv"]
+    got, err = _check(installed, short_dambreak, SPHBC_REFERENCE_DIR=str(folder))
     assert "site-packages" in got["sphbc"] and str(ROOT) not in got["sphbc"]
     assert got["version"] == got["dist"] == sphbc.__version__
     assert "site-packages" in got["own_series"]
@@ -115,6 +135,7 @@ def test_wheel_finds_its_data_and_the_reference_dir(installed, short_dambreak):
     assert {"monaghan", "liu-shao", "mirror", "adami", "dbc", "mdbc", "marrone"} <= set(got["schemes"])
     assert all(p.startswith("sphbc_plugins.") for p in got["providers"])
     assert isinstance(got["buchner"], float) and isinstance(got["lobovsky"], float)
+    assert got["buchner"] > 0.0 and got["lobovsky"] > 0.0  # numbers, not NaN
     assert "reference absent" not in err
 
 
@@ -122,7 +143,7 @@ def test_wheel_says_reference_absent_without_the_reference_dir(installed, short_
     got, err = _check(installed, short_dambreak)
     assert got["buchner"] == got["lobovsky"] == metrics.ABSENT
     lines = [ln for ln in err.splitlines() if "reference absent" in ln]
-    assert any("buchner2002_P1.csv" in ln for ln in lines)
+    assert any("buchner2002_P1.csv" in ln and "sphbc reference fetch" in ln for ln in lines)
 
 
 def test_wheel_runs_and_answers_version(installed):
