@@ -41,7 +41,7 @@ from numba import njit, prange
 from sphbc.eos import density_above_tension_floor
 from sphbc.kernels import kernel_w
 from sphbc.neighbours import CellGrid
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.registry import hookimpl
 from sphbc.wall_particles import (at_rest, offset_pressure, pressure_offset_param,
                                   wall_lattice)
@@ -89,10 +89,19 @@ def adami_values(sim, px, py, grid=None):
     return out
 
 
+PARAMS = {
+    "slip": Param("no-slip", "no-slip (wall velocity 2 v_w - v~ in the viscous terms, Adami et "
+                  "al. 2012 eq. 22) or free-slip (no viscous fluid-wall interaction, as the "
+                  "paper and TrixiParticles' dam break)", choices=("no-slip", "free-slip")),
+    "pressure_offset": pressure_offset_param(0.1),
+}
+
+
+@takes(PARAMS)
 class AdamiWall:
     """Adami et al. (2012) dummy wall particles (one instance per run)."""
 
-    def __init__(self, slip="no-slip", pressure_offset=0.1):
+    def __init__(self, *, slip, pressure_offset):
         self.slip = slip
         self.pressure_offset = pressure_offset
 
@@ -118,14 +127,6 @@ class AdamiWall:
     def sphbc_wall_pressure(self, sim, px, py):
         f = sim.fluid
         return adami_values(sim, px, py, CellGrid(f.x, f.y, sim.support))[0]
-
-
-PARAMS = {
-    "slip": Param("no-slip", "no-slip (wall velocity 2 v_w - v~ in the viscous terms, Adami et "
-                  "al. 2012 eq. 22) or free-slip (no viscous fluid-wall interaction, as the "
-                  "paper and TrixiParticles' dam break)", choices=("no-slip", "free-slip")),
-    "pressure_offset": pressure_offset_param(0.1),
-}
 
 
 @hookimpl

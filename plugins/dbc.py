@@ -38,7 +38,7 @@ from numba import njit, prange
 
 from sphbc.eos import pressure_array
 from sphbc.kernels import kernel_dw
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.registry import hookimpl
 from sphbc.wall_particles import at_rest, wall_lattice
 
@@ -71,10 +71,18 @@ def continuity_rate(sim, bx, by):
     return out
 
 
+PARAMS = {
+    "min_density": Param("rho0", "floor of the wall particles' density after each "
+                         "integration: rho0 (DualSPHysics: stops the walls absorbing fluid, "
+                         "p_b >= 0) or none (continuity unclamped)", choices=("rho0", "none")),
+}
+
+
+@takes(PARAMS)
 class DynamicBoundary:
     """Crespo et al. (2007) dynamic boundary particles (one instance per run)."""
 
-    def __init__(self, min_density="rho0"):
+    def __init__(self, *, min_density):
         self.clamp = min_density == "rho0"
 
     @hookimpl
@@ -114,13 +122,6 @@ class DynamicBoundary:
         self.rate = np.array(state["rate"], dtype=np.float64)
         self.virtual.rho = np.ascontiguousarray(state["rho"], dtype=np.float64)
         self.virtual.p = pressure_array(self.virtual.rho, sim.rho0, sim.c0, sim.gamma)
-
-
-PARAMS = {
-    "min_density": Param("rho0", "floor of the wall particles' density after each "
-                         "integration: rho0 (DualSPHysics: stops the walls absorbing fluid, "
-                         "p_b >= 0) or none (continuity unclamped)", choices=("rho0", "none")),
-}
 
 
 @hookimpl

@@ -43,7 +43,7 @@ from sphbc.errors import ConfigError
 from sphbc.geometry import CONCAVE, CONVEX, segment_stations, unique_points
 from sphbc.interpolation import METHODS, SHEPARD, interpolate
 from sphbc.neighbours import CellGrid
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.physics import pair_acceleration
 from sphbc.record import fluid_values_at
 from sphbc.particles import ParticleSet
@@ -194,14 +194,66 @@ def wall_values(rho, wsum, rho0, u, v, nx, ny, corner, free_slip, gu, gv):
             gv[k] = -v[k]
 
 
+PARAMS = {
+    "coef": Param(0.01, "repulsion coefficient of seed eq. (1): F = coef c0^2 / y ...",
+                  low=0.0),
+    "direction": Param("radial", "force direction: radial r_ij/|r_ij| (seed eq. 1) or normal "
+                       "(the wall normal: same magnitude, no tangential part)",
+                       choices=("radial", "normal")),
+    "interpolation": Param("shepard", "how virtual particles take rho and p from the fluid (velocity: always Shepard)",
+                           choices=("shepard", "mls")),
+    "slip": Param("free-slip", "virtual particle velocity in the viscous terms: free-slip "
+                  "(normal part of the fluid's velocity reversed) or no-slip (-v~)",
+                  choices=("free-slip", "no-slip")),
+    "continuity_velocity": Param("wall", "virtual particle velocity in the continuity sum: wall "
+                                 "(the wall's own, 0; Adami et al. 2012) or slip (as in the "
+                                 "viscous terms)", choices=("wall", "slip")),
+    "ghost_offset": Param(0.5, "depth of the first ghost row behind the wall / dx (0.5: the "
+                          "rows continue the fluid lattice)",
+                          low=0.0, open_low=True, high=2.0),
+    "mls_min_det": Param(1e-4, "MLS falls back to Shepard below this determinant of the "
+                         "neighbours' position covariance (units of h^4)", low=0.0, high=1.0),
+    "sample_at": Param("self", "where virtual values are interpolated: self (the seed: at the "
+                       "virtual particle) or mirror (at its image inside the fluid, Marrone et al. "
+                       "2011 fixed ghosts)", choices=("self", "mirror")),
+    "hydrostatic": Param(False, "add rho0 g (y_sample - y_virtual) to the interpolated pressure "
+                         "(density from the EOS), i.e. extend the hydrostatic gradient into the wall"),
+    "edge_ghosts": Param("nearest-face", "ghosts behind a sharp (convex) edge: nearest-face "
+                         "(each solid point filled once, by the nearer face's rows) or "
+                         "both-faces (both faces' rows, double mass behind the edge)",
+                         choices=("nearest-face", "both-faces")),
+    "edge_repulsion": Param("face", "repulsive particle at a sharp (convex) edge: face (pushes "
+                            "only fluid beside its own face) or both-sides (the seed's chi on "
+                            "both sides, also beyond the edge)", choices=("face", "both-sides")),
+    "wall_row_weight": Param(0.0, "mass of a type-1 particle on a straight wall / (rho0 dx^2) in the "
+                             "fluid sums: 0 = repulsion and wall values only (default, with "
+                             "ghost_offset 0.5), 0.5 = trapezoid rule, 1 = a full cell (the seed's "
+                             "single lattice, with ghost_offset 1)", low=0.0, high=1.0),
+    "own_pressure": Param("load", "the scheme's own wall pressure (probe_p_scheme): load (the "
+                          "force the wall exerts on the fluid -- repulsion plus its virtual "
+                          "particles' pair forces -- per unit length) or interpolated (MLS "
+                          "value at the probe; only with interpolation = mls)",
+                          choices=("load", "interpolated")),
+    "startup_tstar": Param(0.0, "start-up: the seed repulsion (force and wall load) is "
+                           "ramped from 0 to full (half cosine) over t* = t sqrt(g/H) in "
+                           "[0, startup_tstar]; 0 = off (default, see the docstring)",
+                           low=0.0),
+    "startup_guard": Param("wall-distance", "during the start-up: wall-distance (only the "
+                           "force up to its value at the initial wall distance dx/2 is "
+                           "ramped, its excess closer to the wall is kept) or none (all of "
+                           "it ramped)", choices=("wall-distance", "none")),
+    "mls_max_gain": Param(2.0, "MLS falls back to Shepard where the sum of |MLS weights| "
+                          "exceeds this (noise amplification)", low=1.0),
+}
+
+
+@takes(PARAMS)
 class LiuShao:
     """Liu & Shao two-type virtual particles (one instance per run)."""
 
-    def __init__(self, coef=0.01, direction="radial", interpolation="shepard", slip="free-slip",
-                 continuity_velocity="wall", ghost_offset=0.5, mls_min_det=1e-4, mls_max_gain=2.0,
-                 sample_at="self", hydrostatic=False, wall_row_weight=0.0, own_pressure="load",
-                 edge_ghosts="nearest-face", edge_repulsion="face", startup_tstar=0.0,
-                 startup_guard="wall-distance"):
+    def __init__(self, *, coef, direction, interpolation, slip, continuity_velocity,
+                 ghost_offset, mls_min_det, mls_max_gain, sample_at, hydrostatic, wall_row_weight,
+                 own_pressure, edge_ghosts, edge_repulsion, startup_tstar, startup_guard):
         self.coef = coef
         self.direction = direction
         self.method = METHODS[interpolation]
@@ -481,59 +533,6 @@ class LiuShao:
                                   self.startup_kept)
             out[k] = float(np.sum(weights * loads / c["ds"][stations]) / np.sum(weights))
         return out
-
-
-PARAMS = {
-    "coef": Param(0.01, "repulsion coefficient of seed eq. (1): F = coef c0^2 / y ...",
-                  low=0.0),
-    "direction": Param("radial", "force direction: radial r_ij/|r_ij| (seed eq. 1) or normal "
-                       "(the wall normal: same magnitude, no tangential part)",
-                       choices=("radial", "normal")),
-    "interpolation": Param("shepard", "how virtual particles take rho and p from the fluid (velocity: always Shepard)",
-                           choices=("shepard", "mls")),
-    "slip": Param("free-slip", "virtual particle velocity in the viscous terms: free-slip "
-                  "(normal part of the fluid's velocity reversed) or no-slip (-v~)",
-                  choices=("free-slip", "no-slip")),
-    "continuity_velocity": Param("wall", "virtual particle velocity in the continuity sum: wall "
-                                 "(the wall's own, 0; Adami et al. 2012) or slip (as in the "
-                                 "viscous terms)", choices=("wall", "slip")),
-    "ghost_offset": Param(0.5, "depth of the first ghost row behind the wall / dx (0.5: the "
-                          "rows continue the fluid lattice)",
-                          low=0.0, open_low=True, high=2.0),
-    "mls_min_det": Param(1e-4, "MLS falls back to Shepard below this determinant of the "
-                         "neighbours' position covariance (units of h^4)", low=0.0, high=1.0),
-    "sample_at": Param("self", "where virtual values are interpolated: self (the seed: at the "
-                       "virtual particle) or mirror (at its image inside the fluid, Marrone et al. "
-                       "2011 fixed ghosts)", choices=("self", "mirror")),
-    "hydrostatic": Param(False, "add rho0 g (y_sample - y_virtual) to the interpolated pressure "
-                         "(density from the EOS), i.e. extend the hydrostatic gradient into the wall"),
-    "edge_ghosts": Param("nearest-face", "ghosts behind a sharp (convex) edge: nearest-face "
-                         "(each solid point filled once, by the nearer face's rows) or "
-                         "both-faces (both faces' rows, double mass behind the edge)",
-                         choices=("nearest-face", "both-faces")),
-    "edge_repulsion": Param("face", "repulsive particle at a sharp (convex) edge: face (pushes "
-                            "only fluid beside its own face) or both-sides (the seed's chi on "
-                            "both sides, also beyond the edge)", choices=("face", "both-sides")),
-    "wall_row_weight": Param(0.0, "mass of a type-1 particle on a straight wall / (rho0 dx^2) in the "
-                             "fluid sums: 0 = repulsion and wall values only (default, with "
-                             "ghost_offset 0.5), 0.5 = trapezoid rule, 1 = a full cell (the seed's "
-                             "single lattice, with ghost_offset 1)", low=0.0, high=1.0),
-    "own_pressure": Param("load", "the scheme's own wall pressure (probe_p_scheme): load (the "
-                          "force the wall exerts on the fluid -- repulsion plus its virtual "
-                          "particles' pair forces -- per unit length) or interpolated (MLS "
-                          "value at the probe; only with interpolation = mls)",
-                          choices=("load", "interpolated")),
-    "startup_tstar": Param(0.0, "start-up: the seed repulsion (force and wall load) is "
-                           "ramped from 0 to full (half cosine) over t* = t sqrt(g/H) in "
-                           "[0, startup_tstar]; 0 = off (default, see the docstring)",
-                           low=0.0),
-    "startup_guard": Param("wall-distance", "during the start-up: wall-distance (only the "
-                           "force up to its value at the initial wall distance dx/2 is "
-                           "ramped, its excess closer to the wall is kept) or none (all of "
-                           "it ramped)", choices=("wall-distance", "none")),
-    "mls_max_gain": Param(2.0, "MLS falls back to Shepard where the sum of |MLS weights| "
-                          "exceeds this (noise amplification)", low=1.0),
-}
 
 
 @hookimpl

@@ -40,19 +40,35 @@ import numpy as np
 
 from sphbc.eos import density_above_tension_floor
 from sphbc.interpolation import METHODS, MLS, interpolate
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.record import fluid_values_at
 from sphbc.registry import hookimpl
 from sphbc.wall_particles import (CORNER, at_rest, offset_pressure, pressure_offset_param,
                                   wall_lattice)
 
 
+PARAMS = {
+    "slip": Param("free-slip", "ghost velocity: free-slip (the node's normal part reversed) or "
+                  "no-slip (2 v_w - v(k'))", choices=("free-slip", "no-slip")),
+    "velocity_interpolation": Param("mls", "how the node's velocity is taken from the fluid "
+                                    "(pressure: always MLS)", choices=("mls", "shepard")),
+    "continuity_velocity": Param("ghost", "ghost velocity in the continuity sum: ghost (its own, "
+                                 "Marrone et al.) or wall (0, Adami et al. 2012)",
+                                 choices=("ghost", "wall")),
+    "mls_min_det": Param(1e-4, "MLS falls back to Shepard below this determinant of the "
+                         "neighbours' position covariance (units of h^4)", low=0.0, high=1.0),
+    "mls_max_gain": Param(2.0, "MLS falls back to Shepard where the sum of |MLS weights| "
+                          "exceeds this (noise amplification)", low=1.0),
+    "pressure_offset": pressure_offset_param(),
+}
+
+
+@takes(PARAMS)
 class MarroneGhosts:
     """Marrone et al. (2011) fixed ghost particles (one instance per run)."""
 
-    def __init__(self, slip="free-slip", velocity_interpolation="mls",
-                 continuity_velocity="ghost", mls_min_det=1e-4, mls_max_gain=2.0,
-                 pressure_offset=0.0):
+    def __init__(self, *, slip, velocity_interpolation, continuity_velocity, mls_min_det,
+                 mls_max_gain, pressure_offset):
         self.slip = slip
         self.velocity_method = METHODS[velocity_interpolation]
         self.continuity_velocity = continuity_velocity
@@ -102,22 +118,6 @@ class MarroneGhosts:
         return fluid_values_at(sim, np.ascontiguousarray(px, np.float64),
                                np.ascontiguousarray(py, np.float64), [sim.fluid.p], MLS,
                                **self.mls)[0]
-
-
-PARAMS = {
-    "slip": Param("free-slip", "ghost velocity: free-slip (the node's normal part reversed) or "
-                  "no-slip (2 v_w - v(k'))", choices=("free-slip", "no-slip")),
-    "velocity_interpolation": Param("mls", "how the node's velocity is taken from the fluid "
-                                    "(pressure: always MLS)", choices=("mls", "shepard")),
-    "continuity_velocity": Param("ghost", "ghost velocity in the continuity sum: ghost (its own, "
-                                 "Marrone et al.) or wall (0, Adami et al. 2012)",
-                                 choices=("ghost", "wall")),
-    "mls_min_det": Param(1e-4, "MLS falls back to Shepard below this determinant of the "
-                         "neighbours' position covariance (units of h^4)", low=0.0, high=1.0),
-    "mls_max_gain": Param(2.0, "MLS falls back to Shepard where the sum of |MLS weights| "
-                          "exceeds this (noise amplification)", low=1.0),
-    "pressure_offset": pressure_offset_param(),
-}
 
 
 @hookimpl

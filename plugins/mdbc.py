@@ -37,7 +37,7 @@ import numpy as np
 
 from sphbc.eos import pressure_array
 from sphbc.interpolation import corrected_interpolate
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.registry import hookimpl
 from sphbc.wall_particles import (at_rest, offset_pressure, pressure_offset_param,
                                   wall_lattice)
@@ -56,10 +56,20 @@ def ghost_density(sim, lat, min_det):
     return np.where(wsum > 0.0, rho, sim.rho0), ok, wsum > 0.0
 
 
+PARAMS = {
+    "min_det": Param(1e-3, "|det A| of the ghost node's corrected interpolation below which "
+                     "its Shepard value is used (DualSPHysics: 1e-3)", low=0.0),
+    "min_density": Param("none", "floor of the wall density: none (DualSPHysics' corrected "
+                         "value as it is) or rho0 (p_b >= 0)", choices=("none", "rho0")),
+    "pressure_offset": pressure_offset_param(),
+}
+
+
+@takes(PARAMS)
 class ModifiedDBC:
     """English et al. (2022) mDBC wall particles (one instance per run)."""
 
-    def __init__(self, min_det=1e-3, min_density="none", pressure_offset=0.0):
+    def __init__(self, *, min_det, min_density, pressure_offset):
         self.min_det = min_det
         self.clamp = min_density == "rho0"
         self.pressure_offset = pressure_offset
@@ -82,15 +92,6 @@ class ModifiedDBC:
     @hookimpl
     def sphbc_boundary_sources(self, sim):
         return self.virtual
-
-
-PARAMS = {
-    "min_det": Param(1e-3, "|det A| of the ghost node's corrected interpolation below which "
-                     "its Shepard value is used (DualSPHysics: 1e-3)", low=0.0),
-    "min_density": Param("none", "floor of the wall density: none (DualSPHysics' corrected "
-                         "value as it is) or rho0 (p_b >= 0)", choices=("none", "rho0")),
-    "pressure_offset": pressure_offset_param(),
-}
 
 
 @hookimpl

@@ -38,7 +38,7 @@ from numba import njit
 
 from sphbc.errors import ConfigError
 from sphbc.geometry import CONVEX, frame
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.particles import ParticleSet
 from sphbc.registry import hookimpl
 
@@ -109,11 +109,33 @@ def mirror_images(x, y, u, v, segs, corners, reach, no_slip):
     return gx, gy, gu, gv, src, kind
 
 
+PARAMS = {
+    "slip": Param("free-slip", "image velocity: free-slip reverses the normal component "
+                  "(Libersky 1993), no-slip reverses both", choices=("free-slip", "no-slip")),
+    "continuity_velocity": Param("image", "image velocity in the continuity sum: image "
+                                 "(Libersky), wall (the wall's own, 0; Adami et al. 2012) or "
+                                 "tangential (the wall surface's, midway between particle and "
+                                 "image: the particle's tangential velocity under free slip, 0 "
+                                 "under no slip and for corner images)",
+                                 choices=("image", "wall", "tangential")),
+    "viscosity_factor": Param(20.0, "multiplies the artificial viscosity alpha between a "
+                              "fluid particle and the images (DualSPHysics's "
+                              "ViscoBoundFactor)", low=0.0, high=1000.0),
+    "reflect_crossing": Param(True, "replace a particle found behind a wall after a step by its "
+                              "image (the symmetry condition's own answer to crossing)"),
+    "crossing_restitution": Param(1.0, "normal velocity a reflected crossing particle leaves "
+                                  "with, as a fraction of the one it arrived with (1: its "
+                                  "image's, elastic; 0: it stays at its mirrored position)",
+                                  low=0.0, high=1.0),
+}
+
+
+@takes(PARAMS)
 class MirrorGhosts:
     """Libersky ghost mirroring (one instance per run)."""
 
-    def __init__(self, slip="free-slip", reflect_crossing=True, continuity_velocity="image",
-                 crossing_restitution=1.0, viscosity_factor=20.0):
+    def __init__(self, *, slip, reflect_crossing, continuity_velocity, crossing_restitution,
+                 viscosity_factor):
         self.slip = slip
         self.viscosity_factor = viscosity_factor
         self.crossing_restitution = crossing_restitution
@@ -242,27 +264,6 @@ class MirrorGhosts:
     @hookimpl
     def sphbc_output_attrs(self, sim):
         return {"mirror_reflections": int(self.reflections)}
-
-
-PARAMS = {
-    "slip": Param("free-slip", "image velocity: free-slip reverses the normal component "
-                  "(Libersky 1993), no-slip reverses both", choices=("free-slip", "no-slip")),
-    "continuity_velocity": Param("image", "image velocity in the continuity sum: image "
-                                 "(Libersky), wall (the wall's own, 0; Adami et al. 2012) or "
-                                 "tangential (the wall surface's, midway between particle and "
-                                 "image: the particle's tangential velocity under free slip, 0 "
-                                 "under no slip and for corner images)",
-                                 choices=("image", "wall", "tangential")),
-    "viscosity_factor": Param(20.0, "multiplies the artificial viscosity alpha between a "
-                              "fluid particle and the images (DualSPHysics's "
-                              "ViscoBoundFactor)", low=0.0, high=1000.0),
-    "reflect_crossing": Param(True, "replace a particle found behind a wall after a step by its "
-                              "image (the symmetry condition's own answer to crossing)"),
-    "crossing_restitution": Param(1.0, "normal velocity a reflected crossing particle leaves "
-                                  "with, as a fraction of the one it arrived with (1: its "
-                                  "image's, elastic; 0: it stays at its mirrored position)",
-                                  low=0.0, high=1.0),
-}
 
 
 @hookimpl

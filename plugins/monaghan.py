@@ -37,7 +37,7 @@ from numba import njit, prange
 from sphbc.errors import ConfigError
 from sphbc.geometry import distance_to_walls, frame, nearest_normals, sample_walls
 from sphbc.neighbours import CellGrid
-from sphbc.params import Param
+from sphbc.params import Param, takes
 from sphbc.physics import pair_acceleration
 from sphbc.registry import hookimpl
 
@@ -134,11 +134,24 @@ def wall_particle_loads(start, index, wx, wy, wnx, wny, x, y, u, v, rho, m, r0, 
     return out
 
 
+PARAMS = {
+    "r0_over_dx": Param(0.5, "range r0 / dx of the repulsion", low=0.0, open_low=True, high=0.5),
+    "spacing_over_dx": Param(0.25, "wall particle spacing / dx (must be < r0_over_dx)",
+                             low=0.0, open_low=True),
+    "D_over_gH": Param(5.0, "strength D / (g H)", low=0.0, open_low=True),
+    "p1": Param(12.0, "repulsive exponent", low=0.0, open_low=True),
+    "p2": Param(4.0, "attractive exponent", low=0.0, open_low=True),
+    "wall_alpha": Param(0.0, "artificial viscosity coefficient between the fluid and the wall "
+                        "particles (mass rho0 dx spacing each; normal approach only; "
+                        "0: off, Monaghan 1994)", low=0.0, high=5.0),
+}
+
+
+@takes(PARAMS)
 class MonaghanRepulsive:
     """Monaghan (1994) repulsive wall particles (one instance per run)."""
 
-    def __init__(self, r0_over_dx=0.5, spacing_over_dx=0.25, D_over_gH=5.0, p1=12.0, p2=4.0,
-                 wall_alpha=0.0):
+    def __init__(self, *, r0_over_dx, spacing_over_dx, D_over_gH, p1, p2, wall_alpha):
         if spacing_over_dx >= r0_over_dx:
             raise ConfigError(f"scheme.spacing_over_dx = {spacing_over_dx}: must be < "
                               f"scheme.r0_over_dx = {r0_over_dx} so that no gap opens in the wall")
@@ -208,19 +221,6 @@ class MonaghanRepulsive:
             weights = 1.0 - d[near] / sim.dx
             out[k] = float(np.sum(weights * loads) / (np.sum(weights) * spacing))
         return out
-
-
-PARAMS = {
-    "r0_over_dx": Param(0.5, "range r0 / dx of the repulsion", low=0.0, open_low=True, high=0.5),
-    "spacing_over_dx": Param(0.25, "wall particle spacing / dx (must be < r0_over_dx)",
-                             low=0.0, open_low=True),
-    "D_over_gH": Param(5.0, "strength D / (g H)", low=0.0, open_low=True),
-    "p1": Param(12.0, "repulsive exponent", low=0.0, open_low=True),
-    "p2": Param(4.0, "attractive exponent", low=0.0, open_low=True),
-    "wall_alpha": Param(0.0, "artificial viscosity coefficient between the fluid and the wall "
-                        "particles (mass rho0 dx spacing each; normal approach only; "
-                        "0: off, Monaghan 1994)", low=0.0, high=5.0),
-}
 
 
 @hookimpl

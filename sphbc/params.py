@@ -1,4 +1,6 @@
 """Declared parameters: defaults, allowed ranges and documentation, validated in one place."""
+import functools
+import inspect
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -62,6 +64,45 @@ def resolve(spec, given, prefix=""):
     for name, p in spec.items():
         out[name] = p.check(prefix + name, given.get(name, p.default))
     return out
+
+
+def takes(spec):
+    """Class decorator: a scheme whose ``__init__`` takes the parameters that ``spec`` (a
+    dict of :class:`Param`, the scheme's ``PARAMS``) declares, with their defaults from
+    ``spec`` only.
+
+    ``__init__`` names each parameter keyword-only and without a default
+    (``def __init__(self, *, coef, slip)``); the decorated class, still the scheme's factory,
+    fills in every parameter a call leaves out with its default and checks every value
+    (:func:`resolve`), so ``cls()`` builds the scheme with its declared defaults.  Its
+    signature shows them.  A parameter that ``__init__`` and ``spec`` do not both name, or a
+    default written into ``__init__``, is a TypeError when the class is defined."""
+    def decorate(cls):
+        init = cls.__init__
+        sig = inspect.signature(init)
+        self_param, *params = sig.parameters.values()
+        named = [p.name for p in params if p.kind is p.KEYWORD_ONLY]
+        where = f"{cls.__qualname__}.__init__"
+        if len(named) != len(params):
+            raise TypeError(f"{where}: every parameter keyword-only (after '*')")
+        if set(named) != set(spec):
+            odd = sorted(set(named) ^ set(spec))
+            raise TypeError(f"{where} and its Params name different parameters: {odd[0]!r}")
+        for p in params:
+            if p.default is not p.empty:
+                raise TypeError(f"{where}: {p.name} = {p.default!r} -- its default is declared "
+                                "in its Param only")
+
+        @functools.wraps(init)
+        def __init__(self, **given):
+            init(self, **resolve(spec, given, prefix="scheme."))
+
+        __init__.__signature__ = sig.replace(parameters=[self_param] + [
+            inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=p.default)
+            for name, p in spec.items()])
+        cls.__init__ = __init__
+        return cls
+    return decorate
 
 
 def parse_value(text):
