@@ -1,194 +1,186 @@
-"""Build and run a simulation from plain values (used by the CLI, tests and studies).
+"""The Python API for notebooks and scripts: ``sphbc.run`` and ``sphbc.compare`` return data.
 
-``run_case(config) -> path`` takes a plain dict so that a study can map it over
-any executor; nothing unpicklable crosses the call.
+Same names and checks as the CLI (``--set`` is ``settings``, ``--probe`` is ``probes``);
+bad input raises a :class:`sphbc.SphbcError` subclass with the CLI's one-line message.
+
+Before the subpackages this module held the internal run machinery, which is now
+:mod:`sphbc.runner.execute`; its names (``prepare``, ``execute``, ``run_case``, ...) are
+still found here, re-exported on first use.
 """
-import json
-import time
+import atexit
+import math
+import numbers
+import os
+import shutil
+import tempfile
+from pathlib import Path
 
-import numba
+from .errors import ConfigError
 
-from . import __version__
-from .cases import CASES, build_case, is_case_file
-from .errors import ConfigError, PluginError
-from .numerics import NUMERICS, PROBE_METHOD
-from .params import resolve
-from .record import Recorder, json_attr
-from .registry import load_schemes
-from .solver import Simulation
+_TEMP_DIRS = []
 
 
-def split_settings(settings):
-    """Split {key: value} into (case/numerics, scheme) dicts; scheme keys start with 'scheme.'."""
-    general, scheme = {}, {}
-    for key, value in (settings or {}).items():
-        if key.startswith("scheme."):
-            scheme[key[len("scheme."):]] = value
-        else:
-            general[key] = value
-    return general, scheme
+def _temp_dir():
+    """A folder removed when the interpreter exits (it backs the returned datasets)."""
+    path = tempfile.mkdtemp(prefix="sphbc-")
+    if not _TEMP_DIRS:
+        atexit.register(lambda: [shutil.rmtree(d, ignore_errors=True) for d in _TEMP_DIRS])
+    _TEMP_DIRS.append(path)
+    return Path(path)
 
 
-DEFAULT_SCHEME = "liu-shao"
+def _case(case):
+    if isinstance(case, os.PathLike):
+        case = os.fspath(case)
+    if not isinstance(case, str):
+        from .cases.builtin import CASES
+        raise ConfigError(f"case = {case!r}: must be one of {', '.join(CASES)} or a .toml file")
+    return case
 
 
-def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes=None,
-            observers=(), schemes=None):
-    """Return (Simulation, Recorder) ready to run.
+def _number(name, value, allow_none=True):
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) \
+            or not value > 0:
+        raise ConfigError(f"{name} = {value!r}: must be a number > 0")
+    return float(value)
 
-    ``case`` is a built-in case name or the path of a TOML case file; ``scheme`` and
-    ``resolution`` left None take the case file's values, else liu-shao and 40.  The
-    settings override a case file's [numerics]; its [scheme] parameters apply when its
-    scheme is the one run, under the ``scheme.`` settings.
+
+def _settings(settings):
+    if settings is None:
+        return {}
+    if not isinstance(settings, dict) or not all(isinstance(k, str) for k in settings):
+        raise ConfigError(f"settings = {settings!r}: must be a dict {{name: value}} with the "
+                          "--set names, e.g. {'alpha': 0.05, 'scheme.coef': 0.001}")
+    return dict(settings)
+
+
+def _probes(probes):
+    if probes is None:
+        return {}
+    if not isinstance(probes, dict):
+        raise ConfigError(f"probes = {probes!r}: must be a dict {{name: (x, y)}} in metres")
+    out = {}
+    for name, xy in probes.items():
+        try:
+            x, y = (float(v) for v in xy)
+        except (TypeError, ValueError):
+            raise ConfigError(f"probes[{name!r}] = {xy!r}: must be (x, y) in metres") from None
+        if not (isinstance(name, str) and math.isfinite(x) and math.isfinite(y)):
+            raise ConfigError(f"probes[{name!r}] = {xy!r}: needs a str name and finite x, y")
+        out[name] = (x, y)
+    return out
+
+
+def _threads(threads):
+    import numba
+    top = numba.config.NUMBA_NUM_THREADS
+    if threads is None:
+        return None
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) \
+            or not 1 <= threads <= top:
+        raise ConfigError(f"threads = {threads!r}: must be an integer in [1, {top}]")
+    return int(threads)
+
+
+def _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads):
+    if scheme is not None and not isinstance(scheme, str):
+        raise ConfigError(f"scheme = {scheme!r}: must be a scheme name (sphbc schemes)")
+    return {"case": _case(case), "scheme": scheme, "resolution": resolution,
+            "t_end": _number("t_end", t_end), "dt_out": _number("dt_out", dt_out, False),
+            "probes": _probes(probes), "settings": _settings(settings),
+            "threads": _threads(threads)}
+
+
+def run(case, scheme=None, resolution=None, t_end=None, dt_out=0.01, probes=None,
+        settings=None, threads=None, out=None, progress=True):
+    """Run one case with one scheme; return the run as an ``xarray.Dataset``.
+
+    Arguments as ``sphbc run`` (None: the case's or the default); ``out`` the netCDF path,
+    None for a temporary file that backs the dataset until the interpreter exits;
+    ``progress`` a tqdm.auto bar in simulated time (a widget in Jupyter).
     """
-    general, scheme_given = split_settings(settings)
-    case_spec = CASES[case][0] if case in CASES else {}
-    numerics_given = {k: v for k, v in general.items() if k in NUMERICS}
-    case_given = {k: v for k, v in general.items() if k not in NUMERICS}
-    unknown = [k for k in case_given if k not in case_spec]
-    if case in CASES and unknown:
-        raise ConfigError(f"unknown setting {unknown[0]!r}: case {case!r} takes "
-                          + ", ".join(case_spec) + "; numerics take " + ", ".join(NUMERICS))
-    if is_case_file(case) and case_given:
-        raise ConfigError(f"unknown setting {sorted(case_given)[0]!r}: a case file's geometry "
-                          f"is set in the file ({case}); numerics take " + ", ".join(NUMERICS))
-    the_case = build_case(case, case_given)
-    if resolution is None:
-        resolution = the_case.resolution or 40
-    _check_resolution(resolution)
-    numerics = resolve(NUMERICS, {**the_case.numerics, **numerics_given})
-    schemes = load_schemes() if schemes is None else schemes
-    scheme = scheme or the_case.scheme or DEFAULT_SCHEME
-    if scheme not in schemes:
-        raise ConfigError(f"scheme = {scheme!r}: must be one of " + ", ".join(sorted(schemes)))
-    if scheme == the_case.scheme:
-        scheme_given = {**the_case.scheme_params, **scheme_given}
-    info = schemes[scheme]
-    params = resolve(info.params, scheme_given, prefix="scheme.")
+    import numba
+    import xarray as xr
+    from .runner.execute import execute
+    from .runner.progress import Progress
+    config = _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads)
+    config["out"] = os.fspath(out) if out is not None else str(_temp_dir() / "run.nc")
+    bar = Progress(enabled=True) if progress else None
+    config["progress"] = bar
+    threads_before = numba.get_num_threads()
     try:
-        plugin = info.factory(**params)
-    except ConfigError:
-        raise  # the scheme's own one-line check of its parameters
-    except Exception as exc:
-        raise PluginError(f"plugin {info.provider!r}: factory of scheme {scheme!r} raised "
-                          f"{type(exc).__name__}: {exc}") from None
-    all_probes = dict(the_case.probes)
-    all_probes.update(probes or {})
-    recorder = Recorder(all_probes)
-    sim = Simulation(the_case, numerics, resolution, scheme, plugin, params,
-                     observers=(recorder, *observers))
-    sim.scheme_info = info
-    return sim, recorder
+        _, path = execute(config)
+    finally:
+        if bar is not None:
+            bar.close()
+        numba.set_num_threads(threads_before)
+    return xr.open_dataset(path)
 
 
-DEFAULT_PERTURB = 0.05  # ensemble members' initial displacement, in dx (studies/RESULTS.md)
+def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes=None,
+            settings=None, threads=None, workers=None, out=None, progress=True, scheduler=None,
+            ensemble=1, perturb=None, seed=0):
+    """Run several schemes on one case; return ``(study, metrics)``.
 
-
-def perturb_member(sim, member, perturb, seed):
-    """Ensemble member ``member`` of a run: every fluid particle's initial position moved by
-    a displacement drawn uniformly in [-perturb, perturb] dx in x and in y, from a generator
-    seeded by (seed, member); member 0 is left unperturbed.  Density and pressure stay
-    those of the lattice (the displacement is far below dx).  Recorded in ``sim.ensemble``
-    (the output's attributes and the resume hash)."""
-    import numpy as np
-    for name, value, low, high in (("member", member, 0, 10 ** 6), ("seed", seed, 0, 2 ** 63 - 1)):
-        if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
-            raise ConfigError(f"{name} = {value!r}: must be an integer in [{low}, {high}]")
-    if not (isinstance(perturb, (int, float)) and 0.0 <= perturb <= 0.25):
-        raise ConfigError(f"perturb = {perturb!r}: must be in [0, 0.25] (dx)")
-    if member > 0 and perturb > 0:
-        rng = np.random.default_rng([seed, member])
-        d = rng.uniform(-perturb, perturb, size=(2, sim.fluid.n)) * sim.dx
-        sim.fluid.x += d[0]
-        sim.fluid.y += d[1]
-    sim.ensemble = {"member": member, "seed": seed, "perturb_dx": float(perturb)}
-
-
-def _check_resolution(resolution):
-    if not isinstance(resolution, int) or isinstance(resolution, bool) or not 4 <= resolution <= 1000:
-        raise ConfigError(f"resolution = {resolution!r}: must be an integer H/dx in [4, 1000]")
-
-
-def case_attrs(case):
-    """Attributes that describe the case beyond its name: the obstacles' solid outlines
-    (read by :func:`sphbc.metrics.outside_count`) and a case file's path and text."""
-    attrs = {}
-    if case.obstacles:
-        attrs["obstacles"] = json.dumps([[list(map(float, p)) for p in o] for o in case.obstacles])
-    if case.case_file or case.case_toml:
-        attrs["case_file"] = case.case_file
-        attrs["case_toml"] = case.case_toml
-    return attrs
-
-
-def output_attrs(sim):
-    """Global attributes of a finished run."""
-    extra = {}
-    for d in sim.hook.sphbc_output_attrs(sim=sim):
-        extra.update(d or {})
-    numerics = dict(sim.numerics, probe_method=PROBE_METHOD)
-    attrs = {
-        "Conventions": "CF-1.10",
-        "title": f"sphbc {sim.case.name} with boundary scheme {sim.scheme_name}",
-        "case": sim.case.name,
-        "case_params": json_attr(sim.case.params),
-        "scheme": sim.scheme_name,
-        "scheme_provider": sim.scheme_info.provider,
-        "scheme_params": json_attr(sim.scheme_params),
-        "numerics": json_attr(numerics),
-        "resolution": sim.resolution,
-        "H": sim.H, "dx": sim.dx, "h": sim.h, "c0": sim.c0, "rho0": sim.rho0, "g": sim.g,
-        "tank_length": sim.case.tank_length, "tank_height": sim.case.tank_height,
-        "t_end": sim.t_end,
-        "steps": sim.step_count,
-        "rate_evaluations": sim.evaluations,
-        "wall_time_s": round(sim.wall_time, 3),
-        "threads": numba.get_num_threads(),
-        "sphbc_version": __version__,
-        "status": sim.status,
-        "history": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()) + " sphbc run",
-        **case_attrs(sim.case),
-    }
-    for k, v in (getattr(sim, "ensemble", None) or {}).items():
-        attrs[k] = v
-    for k, v in extra.items():
-        attrs.setdefault(k, v if isinstance(v, (str, int, float)) else json.dumps(v))
-    return attrs
-
-
-def run_case(config):
-    """Run one configuration dict and write its netCDF file; return the path.
-
-    Keys: case, scheme, resolution, t_end (None: case default), dt_out, out,
-    settings (dict), probes ({name: (x, y)}), threads, progress (callable(t) or None),
-    resume (continue ``out`` from its checkpoint: :func:`sphbc.stream.run_streamed`).
+    ``study`` is the combined ``xarray.Dataset`` (a ``scheme`` dimension), ``metrics`` a
+    pandas DataFrame indexed by scheme (the ``metrics.csv`` of ``sphbc compare``).
+    ``schemes`` a list or comma-separated names (None: every registered one); ``out`` the
+    study folder (None: a temporary one); ``workers`` N runs them on a local dask cluster of
+    N processes, ``scheduler`` on an existing one (``threads``: each run's numba threads);
+    ``ensemble`` M runs M members per scheme (``perturb`` dx, ``seed``: ``sphbc compare
+    --ensemble``), ``metrics`` then has a row per scheme and member.  With ``workers`` or
+    ``scheduler``, a script must make the call under ``if __name__ == "__main__":`` (the
+    workers are spawned processes that import the main module).
     """
-    return execute(config)[1]
+    import numba
+    import pandas as pd
+    import xarray as xr
+    from .runner.progress import Progress
+    from .contract.registry import load_schemes
+    from .runner.study import compare as study_compare
+    config = _config(case, None, resolution, t_end, dt_out, probes, settings, threads)
+    if schemes is None:
+        schemes = sorted(load_schemes())
+    elif isinstance(schemes, str):
+        schemes = [s.strip() for s in schemes.split(",") if s.strip()]
+    if not schemes or not all(isinstance(s, str) for s in schemes):
+        raise ConfigError(f"schemes = {schemes!r}: must be scheme names (sphbc schemes)")
+    known = load_schemes()
+    unknown = [s for s in schemes if s not in known]
+    if unknown:
+        raise ConfigError(f"schemes: {unknown[0]!r} is not a scheme; registered: "
+                          + ", ".join(sorted(known)))
+    if workers is not None and (isinstance(workers, bool) or not isinstance(
+            workers, numbers.Integral) or workers < 1):
+        raise ConfigError(f"workers = {workers!r}: must be None or an integer >= 1")
+    out_dir = os.fspath(out) if out is not None else str(_temp_dir() / "compare")
+    serial = workers is None and scheduler is None
+    bar = Progress(enabled=True) if progress and serial else None
+    threads_before = numba.get_num_threads()
+    try:
+        study_path, rows = study_compare(config.pop("case"), list(schemes), out_dir,
+                                         workers=None if workers is None else int(workers),
+                                         scheduler=scheduler, ensemble=ensemble,
+                                         perturb=perturb, seed=seed, progress=bar,
+                                         runs_bar=progress,
+                                         **{k: v for k, v in config.items() if k != "scheme"})
+    finally:
+        if bar is not None:
+            bar.close()
+        numba.set_num_threads(threads_before)
+    index = ["scheme", "member"] if ensemble > 1 else "scheme"
+    return xr.open_dataset(study_path), pd.DataFrame(rows).set_index(index)
 
 
-def execute(config):
-    """As :func:`run_case`, returning (Simulation, path); (None, path) when ``resume``
-    finds the run finished already."""
-    threads = config.get("threads")
-    if threads:
-        if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
-            raise ConfigError(f"threads = {threads}: must be in [1, {numba.config.NUMBA_NUM_THREADS}]")
-        numba.set_num_threads(int(threads))
-    sim, recorder = prepare(config.get("case", "dambreak"), config.get("scheme"),
-                            config.get("resolution"), config.get("settings"),
-                            config.get("probes"), config.get("observers", ()))
-    if config.get("member") is not None:
-        perturb_member(sim, config["member"], config.get("perturb", DEFAULT_PERTURB),
-                       config.get("seed", 0))
-    t_end = sim.case.t_end if config.get("t_end") is None else config.get("t_end")
-    dt_out = config.get("dt_out", 0.01)
-    if not t_end > 0:
-        raise ConfigError(f"t_end = {t_end}: must be > 0")
-    if not 0 < dt_out <= t_end:
-        raise ConfigError(f"dt_out = {dt_out}: must be > 0 and <= t_end = {t_end:g}")
-    out = config.get("out") or f"{sim.case.name}-{sim.scheme_name}.nc"
-    # streamed to disk as it runs; SIGINT/SIGTERM stop it as "interrupted" (sphbc.stream)
-    from .stream import run_streamed
-    ran = run_streamed(sim, recorder, out, t_end, dt_out, progress=config.get("progress"),
-                       resume=bool(config.get("resume")))
-    return (sim if ran else None), out
+# the internal names this module held before sphbc.runner.execute (documented re-exports)
+_RUNNER_NAMES = ("prepare", "execute", "run_case", "perturb_member", "output_attrs",
+                 "case_attrs", "split_settings", "DEFAULT_SCHEME", "DEFAULT_PERTURB")
+
+
+def __getattr__(name):
+    if name in _RUNNER_NAMES:
+        from .runner import execute as _execute
+        return getattr(_execute, name)
+    raise AttributeError(f"module 'sphbc.api' has no attribute {name!r}")

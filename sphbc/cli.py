@@ -11,11 +11,11 @@ import os
 import sys
 
 from . import __version__
-from .api import DEFAULT_SCHEME
-from .cases import CASES, case_label
+from .runner.execute import DEFAULT_SCHEME
+from .cases.builtin import CASES, case_label
 from .errors import SphbcError
-from .params import parse_value
-from .progress import Progress
+from .contract.params import parse_value
+from .runner.progress import Progress
 
 DESCRIPTION = """Compare solid-wall boundary treatments in 2-D weakly compressible SPH.
 
@@ -43,7 +43,7 @@ def _probe(text):
 
 
 def cmd_schemes(args):
-    from .registry import load_schemes
+    from .contract.registry import load_schemes
     schemes = load_schemes()
     width = max(len(n) for n in schemes) if schemes else 0
     for name in sorted(schemes):
@@ -56,7 +56,7 @@ def cmd_schemes(args):
 
 
 def cmd_run(args):
-    from .api import execute
+    from .runner.execute import execute
     settings = dict(_key_value(s, "--set") for s in args.set)
     settings = {k: parse_value(v) for k, v in settings.items()}
     probes = dict(_probe(p) for p in args.probe)
@@ -82,8 +82,8 @@ def cmd_run(args):
 
 
 def cmd_compare(args):
-    from .registry import load_schemes
-    from .study import compare
+    from .contract.registry import load_schemes
+    from .runner.study import compare
     settings = {k: parse_value(v) for k, v in (_key_value(s, "--set") for s in args.set)}
     probes = dict(_probe(p) for p in args.probe)
     schemes = args.schemes.split(",") if args.schemes else sorted(load_schemes())
@@ -94,7 +94,7 @@ def cmd_compare(args):
         raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
                          + ", ".join(sorted(catalogue)))
     _check_fan_out(args)
-    from .study import StudyInterrupted
+    from .runner.study import StudyInterrupted
     try:
         path, rows = compare(args.case, schemes, out, workers=args.workers,
                              scheduler=args.scheduler, ensemble=args.ensemble,
@@ -115,8 +115,8 @@ def cmd_compare(args):
 
 
 def cmd_sweep(args):
-    from .fanout import Interrupted
-    from .sweep import run_sweep
+    from .runner.fanout import Interrupted
+    from .runner.sweep import run_sweep
     if not os.path.exists(args.file):
         raise SphbcError(f"sweep file {args.file!r} does not exist")
     _check_fan_out(args)
@@ -136,7 +136,7 @@ def cmd_sweep(args):
 
 
 def cmd_plot(args):
-    from .plots import plot_file
+    from .analysis.plots import plot_file
     times = [float(t) for t in args.times.split(",")] if args.times else None
     for path in plot_file(args.file, args.out, times):
         print(f"wrote {path}")
@@ -153,7 +153,7 @@ def cmd_reference(args):
 
 
 def cmd_export(args):
-    from .export import export_vtk
+    from .io.vtk import export_vtk
     for path in export_vtk(args.file, args.vtk):
         print(f"wrote {path}")
     return 0
@@ -243,7 +243,7 @@ def build_parser():
     plot.add_argument("--out", default=None, help="folder (default: beside the file)")
     plot.add_argument("--times", default=None, help="snapshot times [s], comma-separated")
     bench = sub.add_parser("bench", help="time the step on a flow in motion (speed figures)")
-    from .bench import add_arguments as bench_arguments
+    from .runner.bench import add_arguments as bench_arguments
     bench_arguments(bench)
     export = sub.add_parser("export", help="snapshots of a run or study file as a VTK time "
                             "series for ParaView (.vtu per snapshot, .pvd collection)")
@@ -275,7 +275,7 @@ def main(argv=None):
         if args.command == "sweep":
             return cmd_sweep(args)
         if args.command == "bench":
-            from .bench import main as bench_main
+            from .runner.bench import main as bench_main
             return bench_main(args)
         if args.command == "reference":
             return cmd_reference(args)

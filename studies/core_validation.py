@@ -8,7 +8,7 @@ Each command runs every scheme (a local dask cluster of two processes, one numba
 each), writes the netCDF files to studies/out/ and prints a markdown table (also appended to
 studies/out/<command>-<resolution>.md).  ``surge`` with the default schemes and no ``--set``
 also writes its table to studies/surge/front-<resolution>.md (the surge study's front
-table).  Metrics as defined in docs/physics.md, "Measurements" (code in sphbc/metrics.py);
+table).  Metrics as defined in docs/physics.md, "Measurements" (code in sphbc/analysis/metrics.py);
 references through sphbc.metrics.reference_path.
 """
 import argparse

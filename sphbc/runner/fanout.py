@@ -61,8 +61,8 @@ def run_one(config, threads=None, token=None, follow_offers=False):
     held, finished runs included; a finished run leaves ``<out>.<token>.done`` beside its
     file, and a recomputation that finds it returns the file instead of running again.
     ``follow_offers``: the run takes up the threads that :func:`_offer_cores` offers."""
-    from .api import execute
-    from .errors import SphbcError
+    from .execute import execute
+    from ..errors import SphbcError
     if threads:
         config = dict(config, threads=int(threads))
     if follow_offers:
@@ -169,7 +169,7 @@ def _serial(configs, labels, threads, progress):
 
 
 def _distributed(configs, labels, workers, scheduler, threads, progress):
-    from .errors import ConfigError
+    from ..errors import ConfigError
     try:
         import dask
         from distributed import Client, as_completed

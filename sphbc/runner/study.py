@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import metrics as M
+from ..analysis import metrics as M
 
 ENSEMBLE_ATTRS = ("member", "seed", "perturb_dx")  # a member's own attributes
 PER_RUN_ATTRS = ("scheme_params", "scheme_provider", "status", "steps", "wall_time_s",
@@ -43,9 +43,9 @@ def run_schemes(case, schemes, out_dir, workers=None, scheduler=None, threads=No
     through their entry points: one registered with :func:`sphbc.register_scheme` is seen
     there only if registering it is part of importing the main module.
     """
-    from .api import DEFAULT_PERTURB
-    from .cases import case_label
-    from .errors import ConfigError
+    from .execute import DEFAULT_PERTURB
+    from ..cases.builtin import case_label
+    from ..errors import ConfigError
     from .fanout import Interrupted, fan_out
     if not isinstance(ensemble, int) or isinstance(ensemble, bool) or not 1 <= ensemble <= 1000:
         raise ConfigError(f"--ensemble = {ensemble!r}: must be an integer in [1, 1000]")
@@ -81,7 +81,7 @@ def _scheme_member(label):
 def combine(paths):
     """Concatenate single-run datasets {scheme: path} along a new ``scheme`` dimension (in
     memory; :func:`write_study` writes the same to a file with bounded memory)."""
-    from .stream import open_run
+    from ..io.streamed import open_run
     return _combine_datasets({s: open_run(p).load() for s, p in paths.items()})
 
 
@@ -140,8 +140,8 @@ def write_study(paths, study_path):
     variable (float32, compressed, NaN where a run has no such time), so memory does not
     grow with schemes x snapshots."""
     import netCDF4
-    from .record import SNAPSHOT_FIELDS
-    from .stream import open_run
+    from ..io.recorder import SNAPSHOT_FIELDS
+    from ..io.streamed import open_run
     cache = netCDF4.get_chunk_cache()
     # no HDF5 chunk cache for the files opened here: it would keep every chunk read (the
     # whole run) and every chunk written; whole chunks are read and written instead
@@ -198,7 +198,7 @@ def _source_block(field):
     """Snapshots read at a time from a run's (time, particle) field: its chunk length
     along time (the file keeps no chunk cache here, so reading less than a chunk would
     decompress the whole chunk for every snapshot), else about CHUNK_BYTES' worth."""
-    from .stream import CHUNK_BYTES
+    from ..io.streamed import CHUNK_BYTES
     chunks = field.encoding.get("chunksizes")
     if chunks:
         return max(1, int(chunks[0]))
@@ -286,8 +286,8 @@ def summarise(paths, refused, out_dir, times=None):
     row per member, ``metrics.csv`` each metric's mean, std, min and max over a scheme's
     completed members (:mod:`sphbc.ensemble`) and ``overlap.md`` whether two schemes'
     ranges overlap."""
-    from .plots import plot_file
-    from .stream import open_run
+    from ..analysis.plots import plot_file
+    from ..io.streamed import open_run
     study_path = Path(out_dir) / "study.nc"
     write_study(paths, study_path)
     rows = []
@@ -301,7 +301,7 @@ def summarise(paths, refused, out_dir, times=None):
             rows.append({**head, "status": reason if reason.startswith("failed:")
                          else f"refused: {reason}", "steps": 0, "wall_time_s": 0.0})
     if any(isinstance(label, tuple) for label in paths):
-        from .ensemble import overlap_markdown, statistics
+        from ..analysis.ensemble import overlap_markdown, statistics
         write_table(rows, out_dir, "members")
         stats = statistics(rows)
         write_table(stats, out_dir)
@@ -321,7 +321,7 @@ def compare(case, schemes, out_dir, workers=None, **config):
     ``config`` takes :func:`run_schemes`' keywords (``scheduler``, ``threads``,
     ``ensemble``, ``perturb``, ``seed``) and the run config's.
     """
-    from .errors import ConfigError
+    from ..errors import ConfigError
     paths, refused = run_schemes(case, schemes, out_dir, workers, **config)
     if not paths:
         raise ConfigError("every scheme refused the case: "

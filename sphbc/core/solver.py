@@ -25,15 +25,15 @@ import time
 
 import numpy as np
 
-from .cases import G, RHO0
+from .constants import G, RHO0
 from .eos import pressure_array
-from .fieldscan import REASONS, max_norm, state_problem
+from .guards import REASONS, max_norm, state_problem
 from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
-from .particles import FIELDS, ParticleSet
+from ..contract.particles import FIELDS, ParticleSet
 from .physics import fluid_rates_listed
-from .registry import add_observer, run_manager
+from ..contract.registry import add_observer, run_manager
 from .verlet import FluidGrid, KeptQuery, PairLists
 
 

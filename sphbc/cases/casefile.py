@@ -13,11 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .cases import Case, G
-from .geometry import tank_with_floor_obstacles
-from .errors import ConfigError
-from .numerics import NUMERICS
-from .params import Param
+from ..core.constants import G
+from .case import Case
+from ..geometry.walls import tank_with_floor_obstacles
+from ..errors import ConfigError
+from ..core.numerics import NUMERICS
+from ..contract.params import Param
 
 RESOLUTION = Param(40, "H/dx", low=4, high=1000)
 
@@ -337,7 +338,7 @@ def parse_case(text, path="<case>"):
             raise r.error(("obstacle", max(ka, kb)),
                           f"obstacle[{max(ka, kb)}] overlaps obstacle[{min(ka, kb)}] on the floor")
     walls = [tank_with_floor_obstacles(L, tank_height, [o for _, o in floor_outlines])]
-    from .geometry import Wall
+    from ..geometry.walls import Wall
     walls += [Wall(o, closed=True, name=raw_obstacles[k].get("name", f"obstacle[{k}]"))
               for k, o in closed_outlines]
 
@@ -366,7 +367,7 @@ def parse_case(text, path="<case>"):
     scheme_table = r.table(data, ("scheme",), required=False)
     scheme, scheme_params = None, {}
     if scheme_table:
-        from .registry import load_schemes
+        from ..contract.registry import load_schemes
         schemes = load_schemes()
         if "name" not in scheme_table:
             raise r.error(("scheme",), "missing key scheme.name in [scheme]")

@@ -1,6 +1,6 @@
 """Numerical parameters shared by every scheme (``--set KEY=VALUE``); the same names
 appear in the output's ``numerics`` attribute."""
-from .params import Param
+from ..contract.params import Param
 
 NUMERICS = {
     "kernel": Param("wendland", "smoothing kernel (support 2h)", choices=("wendland", "cubic")),

@@ -36,8 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SphbcError
-from .record import SNAPSHOT_FIELDS, coordinate_attrs, probe_attrs
+from ..errors import SphbcError
+from .recorder import SNAPSHOT_FIELDS, coordinate_attrs, probe_attrs
 
 PROGRESS = ("progress_snapshots", "progress_probe_samples", "progress_steps",
             "progress_rate_evaluations", "progress_wall_time_s")
@@ -387,7 +387,7 @@ def _field_attrs():
 
 
 def _start_attrs(sim):
-    from .api import output_attrs
+    from ..runner.execute import output_attrs
     attrs = output_attrs(sim)
     return {k: v for k, v in attrs.items() if v is not None}
 
@@ -416,7 +416,7 @@ def finalise(src_path, dst_path, attrs):
     a streaming-layout file, chunk row by chunk row."""
     import netCDF4
     import xarray as xr
-    from .record import run_dataset
+    from .recorder import run_dataset
     with xr.open_dataset(src_path) as src:
         n = int(src["progress_snapshots"].values)
         m = int(src["progress_probe_samples"].values)
@@ -507,7 +507,7 @@ def run_streamed(sim, recorder, out, t_end, dt_out, progress=None, resume=False)
 
     ``resume`` without a file at ``out`` starts the run afresh.  Sets ``sim.stop_signal``
     (the SIGINT / SIGTERM that stopped the run, or None)."""
-    from .api import output_attrs
+    from ..runner.execute import output_attrs
     chash = config_hash(sim, recorder, dt_out)
     state = None
     if resume and os.path.exists(out):

@@ -12,66 +12,16 @@ lattice exactly dx/2 from its faces).
 ``build_case`` also takes the path of a TOML case file (:mod:`sphbc.casefile`).
 """
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from . import geometry
-from .eos import GAMMA, density_array
-from .errors import ConfigError
-from .params import Param, resolve
-from .particles import ParticleSet
-
-G = 9.81
-RHO0 = 1000.0
-
-
-@dataclass
-class Case:
-    """A resolved case: everything the solver needs besides numerics and scheme."""
-
-    name: str
-    params: dict
-    H: float
-    tank_length: float
-    tank_height: float
-    walls: list
-    blocks: list  # water rectangles (x0, y0, x1, y1)
-    probes: dict  # name -> (x, y)
-    t_end: float
-    damping_time: float = 0.0  # [s]: velocities relaxed for t < damping_time
-    damping_rate: float = 0.0  # [1/s]
-    extra: dict = field(default_factory=dict)
-    obstacles: list = field(default_factory=list)  # solid outlines, closed polygons (k, 2)
-    # from a TOML case file: its path and text, and the run settings it gives
-    case_file: str = ""
-    case_toml: str = ""
-    resolution: int | None = None
-    numerics: dict = field(default_factory=dict)
-    scheme: str | None = None
-    scheme_params: dict = field(default_factory=dict)
-
-    def initial_fluid(self, dx, rho0, c0, g, gamma=GAMMA):
-        xs, ys, tops = [], [], []
-        for x0, y0, x1, y1 in self.blocks:
-            nx = int(round((x1 - x0) / dx))
-            ny = int(round((y1 - y0) / dx))
-            gx, gy = np.meshgrid(x0 + (np.arange(nx) + 0.5) * dx, y0 + (np.arange(ny) + 0.5) * dx)
-            xs.append(gx.ravel())
-            ys.append(gy.ravel())
-            tops.append(np.full(gx.size, float(y1)))
-        x = np.concatenate(xs)
-        y = np.concatenate(ys)
-        top = np.concatenate(tops)
-        if self.obstacles:
-            keep = ~geometry.inside_obstacles(x, y, self.obstacles, margin=0.5 * dx * (1 - 1e-6))
-            x, y, top = x[keep], y[keep], top[keep]
-        p = rho0 * g * (top - y)
-        rho = density_array(p, rho0, c0, gamma)
-        z = np.zeros_like(x)
-        return ParticleSet(x, y, z, z.copy(), rho, p, np.full_like(x, rho0 * dx * dx))
-
+from ..contract.params import Param, resolve
+from ..core.constants import G, RHO0  # noqa: F401  (the cases' g and rho0, re-exported)
+from ..errors import ConfigError
+from ..geometry import walls as geometry
+from .case import Case
+from .casefile import load_case
 
 HYDROSTATIC = {
     "H": Param(0.6, "water depth [m]", low=0.0, open_low=True),
@@ -179,7 +129,6 @@ def build_case(name, given=None):
     """Resolve case parameters and build the Case; ``name`` is a built-in case or the path
     of a TOML case file (which takes no parameters: its values are in the file)."""
     if is_case_file(name):
-        from .casefile import load_case
         if given:
             raise ConfigError(f"unknown setting {sorted(given)[0]!r}: case file {name} takes no "
                               "case parameters (edit the file)")

@@ -8,10 +8,10 @@ import math
 import numpy as np
 from numba import njit
 
-from .geometry import Wall, distance_to_walls, inside_obstacles, tank
-from .reference import (ABSENT, REFERENCE_ENV, read_reference, reference_absent,  # noqa: F401
+from ..geometry.walls import Wall, distance_to_walls, inside_obstacles, tank
+from ..reference import (ABSENT, REFERENCE_ENV, read_reference, reference_absent,  # noqa: F401
                         reference_path, required_reference)
-from .reference import PACKAGE_DIR as REFERENCE_DIR  # noqa: F401
+from ..reference import PACKAGE_DIR as REFERENCE_DIR  # noqa: F401
 
 # TrixiParticles' own WCSPH result at P1's height (0.160 m), by H/dx (studies/RESULTS.md)
 TRIXIPARTICLES_P1 = {n: f"trixiparticles_WCSPH_H{n}_S4.csv" for n in (40, 80)}
@@ -200,7 +200,7 @@ def near_wall_roughness(ds, t0, t1, band=3.0, radius=2.0):
     value at x_i of the plane fitted by weighted least squares to the neighbours j != i
     within ``radius`` dx, weights (1 - d/(2 dx))^4 (1 + 2 d/dx).  Particles with fewer than three
     neighbours are skipped.  Returns (roughness, number of residuals)."""
-    from .neighbours import find_neighbours
+    from ..core.neighbours import find_neighbours
     g, H, rho0 = _g_h(ds)
     dx = float(ds.attrs["dx"])
     walls = walls_of(ds)

@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 
-from .geometry import nearest_normals
-from .interpolation import SHEPARD, interpolate
-from .neighbours import CellGrid
-from .numerics import PROBE_METHOD
-from .registry import hookimpl
+from ..geometry.walls import nearest_normals
+from ..core.interpolation import SHEPARD, interpolate
+from ..core.neighbours import CellGrid
+from ..core.numerics import PROBE_METHOD
+from ..contract.registry import hookimpl
 
 SNAPSHOT_FIELDS = {
     "x": ("m", "horizontal position", "projection_x_coordinate"),

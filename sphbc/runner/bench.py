@@ -71,7 +71,7 @@ def _load_state(sim, path):
 
 def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=print):
     """A Simulation at t_start: from the cache, else run there (untimed) and cache it."""
-    from .api import prepare
+    from .execute import prepare
     if t_start <= 0:
         return _quiet(prepare(case, scheme, resolution, settings=settings))
     path = _state_path(case, scheme, resolution, settings, t_start)
@@ -149,7 +149,7 @@ def _advance(sim, steps):
 
 def mean_neighbours(sim):
     """Mean fluid and virtual neighbours (within the support 2h) of a fluid particle."""
-    from .neighbours import CellGrid
+    from ..core.neighbours import CellGrid
     f, vs = sim.fluid, sim.virtual
     nf = CellGrid(f.x, f.y, sim.support).query(f.x, f.y, exclude_self=True)
     nv = CellGrid(vs.x, vs.y, sim.support).query(f.x, f.y)
@@ -159,7 +159,7 @@ def mean_neighbours(sim):
 def bare_rate(sim, repeat=20):
     """Particle-evaluations/s of the bare pair loop on the fluid-fluid pairs of sim."""
     from .bench_loop import bare_loop
-    from .neighbours import CellGrid
+    from ..core.neighbours import CellGrid
     f = sim.fluid
     nb = CellGrid(f.x, f.y, sim.support).query(f.x, f.y, exclude_self=True)
     out = [np.empty(f.n) for _ in range(3)]
@@ -203,8 +203,8 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     """Time ``repeat`` blocks of ``steps`` steps in motion, one after the other; return the
     figures of the fastest block as a dict (``block_walls_s``: every block's wall time)."""
     import numba
-    from . import solver
-    from .errors import ConfigError
+    from ..core import solver
+    from ..errors import ConfigError
     if threads:
         if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
             raise ConfigError(f"--threads = {threads}: must be in [1, "
@@ -319,8 +319,8 @@ def add_arguments(parser):
 
 def main(args):
     """Entry from the CLI (``args`` parsed by :func:`add_arguments`)."""
-    from .errors import ConfigError
-    from .params import parse_value
+    from ..errors import ConfigError
+    from ..contract.params import parse_value
     if args.steps < 1:
         raise ConfigError(f"--steps = {args.steps}: must be an integer >= 1")
     if args.repeat < 1:

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ConfigError
-from .geometry import CONCAVE, frame, unique_points
-from .particles import ParticleSet
+from ..errors import ConfigError
+from .walls import CONCAVE, frame, unique_points
+from ..contract.particles import ParticleSet
 
 FACE, CORNER = 1, 2
 
@@ -195,7 +195,7 @@ def at_rest(lattice, rho0, continuity_at_rest=True, alpha_factor=1.0):
 
 def pressure_offset_param(default=0.0):
     """The ``pressure_offset`` parameter of a pressure-only wall (adami, mdbc, marrone)."""
-    from .params import Param
+    from ..contract.params import Param
     return Param(default, "added to the wall particles' pressure wherever fluid is in their "
                  "support, in units of rho0 g H, so that the wall pushes fluid whose own "
                  "pressure is <= 0 (TrixiParticles' AdamiPressureExtrapolation "

@@ -18,7 +18,7 @@ import numpy as np
 import pluggy
 
 from . import hookspecs
-from .errors import PluginError, SphbcError
+from ..errors import PluginError, SphbcError
 from .hookspecs import BOUNDARY_HOOKS
 from .particles import FIELDS, ParticleSet
 

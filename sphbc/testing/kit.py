@@ -41,17 +41,19 @@ except ImportError as exc:  # pragma: no cover - the message is the documentatio
     raise ImportError("sphbc.testing needs hypothesis: pip install 'hypothesis>=6.80' "
                       "(or sphbc[test])") from exc
 
-from .cases import G, RHO0, Case, build_case
-from .eos import density_array
-from .errors import ConfigError
-from .geometry import CONCAVE, Wall, frame, rectangle, tank
-from .neighbours import CellGrid
-from .numerics import NUMERICS
-from .params import resolve
-from .particles import ParticleSet
-from .physics import fluid_rates
-from .registry import boundary_hooks_of, load_schemes
-from .solver import Simulation
+from ..cases.builtin import build_case
+from ..cases.case import Case
+from ..core.constants import G, RHO0
+from ..core.eos import density_array
+from ..errors import ConfigError
+from ..geometry.walls import CONCAVE, Wall, frame, rectangle, tank
+from ..core.neighbours import CellGrid
+from ..core.numerics import NUMERICS
+from ..contract.params import resolve
+from ..contract.particles import ParticleSet
+from ..core.physics import fluid_rates
+from ..contract.registry import boundary_hooks_of, load_schemes
+from ..core.solver import Simulation
 
 H = 0.6
 RESOLUTION = 10

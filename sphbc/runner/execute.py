@@ -1,0 +1,194 @@
+"""Build and run a simulation from plain values (used by the CLI, tests and studies).
+
+``run_case(config) -> path`` takes a plain dict so that a study can map it over
+any executor; nothing unpicklable crosses the call.
+"""
+import json
+import time
+
+import numba
+
+from .. import __version__
+from ..cases.builtin import CASES, build_case, is_case_file
+from ..errors import ConfigError, PluginError
+from ..core.numerics import NUMERICS, PROBE_METHOD
+from ..contract.params import resolve
+from ..io.recorder import Recorder, json_attr
+from ..contract.registry import load_schemes
+from ..core.solver import Simulation
+
+
+def split_settings(settings):
+    """Split {key: value} into (case/numerics, scheme) dicts; scheme keys start with 'scheme.'."""
+    general, scheme = {}, {}
+    for key, value in (settings or {}).items():
+        if key.startswith("scheme."):
+            scheme[key[len("scheme."):]] = value
+        else:
+            general[key] = value
+    return general, scheme
+
+
+DEFAULT_SCHEME = "liu-shao"
+
+
+def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes=None,
+            observers=(), schemes=None):
+    """Return (Simulation, Recorder) ready to run.
+
+    ``case`` is a built-in case name or the path of a TOML case file; ``scheme`` and
+    ``resolution`` left None take the case file's values, else liu-shao and 40.  The
+    settings override a case file's [numerics]; its [scheme] parameters apply when its
+    scheme is the one run, under the ``scheme.`` settings.
+    """
+    general, scheme_given = split_settings(settings)
+    case_spec = CASES[case][0] if case in CASES else {}
+    numerics_given = {k: v for k, v in general.items() if k in NUMERICS}
+    case_given = {k: v for k, v in general.items() if k not in NUMERICS}
+    unknown = [k for k in case_given if k not in case_spec]
+    if case in CASES and unknown:
+        raise ConfigError(f"unknown setting {unknown[0]!r}: case {case!r} takes "
+                          + ", ".join(case_spec) + "; numerics take " + ", ".join(NUMERICS))
+    if is_case_file(case) and case_given:
+        raise ConfigError(f"unknown setting {sorted(case_given)[0]!r}: a case file's geometry "
+                          f"is set in the file ({case}); numerics take " + ", ".join(NUMERICS))
+    the_case = build_case(case, case_given)
+    if resolution is None:
+        resolution = the_case.resolution or 40
+    _check_resolution(resolution)
+    numerics = resolve(NUMERICS, {**the_case.numerics, **numerics_given})
+    schemes = load_schemes() if schemes is None else schemes
+    scheme = scheme or the_case.scheme or DEFAULT_SCHEME
+    if scheme not in schemes:
+        raise ConfigError(f"scheme = {scheme!r}: must be one of " + ", ".join(sorted(schemes)))
+    if scheme == the_case.scheme:
+        scheme_given = {**the_case.scheme_params, **scheme_given}
+    info = schemes[scheme]
+    params = resolve(info.params, scheme_given, prefix="scheme.")
+    try:
+        plugin = info.factory(**params)
+    except ConfigError:
+        raise  # the scheme's own one-line check of its parameters
+    except Exception as exc:
+        raise PluginError(f"plugin {info.provider!r}: factory of scheme {scheme!r} raised "
+                          f"{type(exc).__name__}: {exc}") from None
+    all_probes = dict(the_case.probes)
+    all_probes.update(probes or {})
+    recorder = Recorder(all_probes)
+    sim = Simulation(the_case, numerics, resolution, scheme, plugin, params,
+                     observers=(recorder, *observers))
+    sim.scheme_info = info
+    return sim, recorder
+
+
+DEFAULT_PERTURB = 0.05  # ensemble members' initial displacement, in dx (studies/RESULTS.md)
+
+
+def perturb_member(sim, member, perturb, seed):
+    """Ensemble member ``member`` of a run: every fluid particle's initial position moved by
+    a displacement drawn uniformly in [-perturb, perturb] dx in x and in y, from a generator
+    seeded by (seed, member); member 0 is left unperturbed.  Density and pressure stay
+    those of the lattice (the displacement is far below dx).  Recorded in ``sim.ensemble``
+    (the output's attributes and the resume hash)."""
+    import numpy as np
+    for name, value, low, high in (("member", member, 0, 10 ** 6), ("seed", seed, 0, 2 ** 63 - 1)):
+        if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
+            raise ConfigError(f"{name} = {value!r}: must be an integer in [{low}, {high}]")
+    if not (isinstance(perturb, (int, float)) and 0.0 <= perturb <= 0.25):
+        raise ConfigError(f"perturb = {perturb!r}: must be in [0, 0.25] (dx)")
+    if member > 0 and perturb > 0:
+        rng = np.random.default_rng([seed, member])
+        d = rng.uniform(-perturb, perturb, size=(2, sim.fluid.n)) * sim.dx
+        sim.fluid.x += d[0]
+        sim.fluid.y += d[1]
+    sim.ensemble = {"member": member, "seed": seed, "perturb_dx": float(perturb)}
+
+
+def _check_resolution(resolution):
+    if not isinstance(resolution, int) or isinstance(resolution, bool) or not 4 <= resolution <= 1000:
+        raise ConfigError(f"resolution = {resolution!r}: must be an integer H/dx in [4, 1000]")
+
+
+def case_attrs(case):
+    """Attributes that describe the case beyond its name: the obstacles' solid outlines
+    (read by :func:`sphbc.metrics.outside_count`) and a case file's path and text."""
+    attrs = {}
+    if case.obstacles:
+        attrs["obstacles"] = json.dumps([[list(map(float, p)) for p in o] for o in case.obstacles])
+    if case.case_file or case.case_toml:
+        attrs["case_file"] = case.case_file
+        attrs["case_toml"] = case.case_toml
+    return attrs
+
+
+def output_attrs(sim):
+    """Global attributes of a finished run."""
+    extra = {}
+    for d in sim.hook.sphbc_output_attrs(sim=sim):
+        extra.update(d or {})
+    numerics = dict(sim.numerics, probe_method=PROBE_METHOD)
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": f"sphbc {sim.case.name} with boundary scheme {sim.scheme_name}",
+        "case": sim.case.name,
+        "case_params": json_attr(sim.case.params),
+        "scheme": sim.scheme_name,
+        "scheme_provider": sim.scheme_info.provider,
+        "scheme_params": json_attr(sim.scheme_params),
+        "numerics": json_attr(numerics),
+        "resolution": sim.resolution,
+        "H": sim.H, "dx": sim.dx, "h": sim.h, "c0": sim.c0, "rho0": sim.rho0, "g": sim.g,
+        "tank_length": sim.case.tank_length, "tank_height": sim.case.tank_height,
+        "t_end": sim.t_end,
+        "steps": sim.step_count,
+        "rate_evaluations": sim.evaluations,
+        "wall_time_s": round(sim.wall_time, 3),
+        "threads": numba.get_num_threads(),
+        "sphbc_version": __version__,
+        "status": sim.status,
+        "history": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()) + " sphbc run",
+        **case_attrs(sim.case),
+    }
+    for k, v in (getattr(sim, "ensemble", None) or {}).items():
+        attrs[k] = v
+    for k, v in extra.items():
+        attrs.setdefault(k, v if isinstance(v, (str, int, float)) else json.dumps(v))
+    return attrs
+
+
+def run_case(config):
+    """Run one configuration dict and write its netCDF file; return the path.
+
+    Keys: case, scheme, resolution, t_end (None: case default), dt_out, out,
+    settings (dict), probes ({name: (x, y)}), threads, progress (callable(t) or None),
+    resume (continue ``out`` from its checkpoint: :func:`sphbc.stream.run_streamed`).
+    """
+    return execute(config)[1]
+
+
+def execute(config):
+    """As :func:`run_case`, returning (Simulation, path); (None, path) when ``resume``
+    finds the run finished already."""
+    threads = config.get("threads")
+    if threads:
+        if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
+            raise ConfigError(f"threads = {threads}: must be in [1, {numba.config.NUMBA_NUM_THREADS}]")
+        numba.set_num_threads(int(threads))
+    sim, recorder = prepare(config.get("case", "dambreak"), config.get("scheme"),
+                            config.get("resolution"), config.get("settings"),
+                            config.get("probes"), config.get("observers", ()))
+    if config.get("member") is not None:
+        perturb_member(sim, config["member"], config.get("perturb", DEFAULT_PERTURB),
+                       config.get("seed", 0))
+    t_end = sim.case.t_end if config.get("t_end") is None else config.get("t_end")
+    dt_out = config.get("dt_out", 0.01)
+    if not t_end > 0:
+        raise ConfigError(f"t_end = {t_end}: must be > 0")
+    if not 0 < dt_out <= t_end:
+        raise ConfigError(f"dt_out = {dt_out}: must be > 0 and <= t_end = {t_end:g}")
+    out = config.get("out") or f"{sim.case.name}-{sim.scheme_name}.nc"
+    # streamed to disk as it runs; SIGINT/SIGTERM stop it as "interrupted" (sphbc.stream)
+    from ..io.streamed import run_streamed
+    ran = run_streamed(sim, recorder, out, t_end, dt_out, progress=config.get("progress"),
+                       resume=bool(config.get("resume")))
+    return (sim if ran else None), out
