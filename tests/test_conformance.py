@@ -1,9 +1,9 @@
-"""The conformance kit (:mod:`sphbc.testing`) run against every registered scheme and the
-example plugin ``kajtar`` (studies/example-plugin, loaded from the source tree), plus
-checks that each property can fail."""
-import importlib
-import sys
-from pathlib import Path
+"""The conformance kit (:mod:`sphbc.testing`) itself: its findings mechanism, its catalogue,
+that each property can fail (broken schemes), and findings reproduced without hypothesis.
+The kit run against every registered scheme and the example plugin ``kajtar`` is split by
+property over tests/test_conformance_*.py (cases, findings and helpers:
+tests/conformance_common.py)."""
+import re
 
 import numpy as np
 import pytest
@@ -15,124 +15,7 @@ from sphbc import testing
 from sphbc.geometry import Wall
 
 from conftest import Finding, KnownFinding, known_finding
-
-EXAMPLE_PLUGIN = Path(__file__).resolve().parent.parent / "studies" / "example-plugin"
-
-
-def load_example_plugin():
-    """The example plugin's module, imported from the source tree (CI does not install it)."""
-    if str(EXAMPLE_PLUGIN) not in sys.path:
-        sys.path.insert(0, str(EXAMPLE_PLUGIN))
-    return importlib.import_module("sphbc_kajtar")
-
-
-kajtar = load_example_plugin()
-FACTORIES = {name: info.factory for name, info in sphbc.load_schemes().items()}
-FACTORIES["kajtar"] = kajtar.KajtarBoundary
-PARAM_SPECS = {name: info.params for name, info in sphbc.load_schemes().items()}
-PARAM_SPECS["kajtar"] = kajtar.PARAMS
-
-# opt-in properties (testing.default_properties leaves them out): scheme -> [(property,
-# parameter label, scheme parameters)]
-MLS_UNGUARDED = {"interpolation": "mls", "mls_min_det": 0.0, "mls_max_gain": 1e6}
-OPT_IN = {
-    "mirror": [("mirror_images", "default", {}), ("mirror_images", "no-slip", {"slip": "no-slip"}),
-               ("constant_fields", "default", {})],
-    "liu-shao": [("constant_fields", "default", {}),
-                 ("linear_fields", "mls", {"interpolation": "mls"}),
-                 ("linear_fields", "mls-unguarded", MLS_UNGUARDED)],
-}
-
-# Properties a scheme violates with its documented defaults (strict xfails: the check still
-# runs and the suite fails the day the scheme meets it -- then delete the entry -- or the day
-# it fails otherwise: another message, or a first failing example's measured value outside
-# the finding's band, conftest.known_finding).  Measured
-# with `python -m pytest tests/test_conformance.py` (ci profile) at commit ce322a1's schemes;
-# the message is the first failing example's.  Examples are derandomised, but hypothesis
-# also draws constants found in the loaded local modules, so the examples depend on which
-# test files run together: a finding that only some examples (or only the dev profile)
-# show is a fixed-example test below instead.
-RMS = r"hydrostatic RMS error (\S+) % > 3 %"
-CROSSED = r"^particle \d+ is (\S+) dx behind a wall"
-FINDINGS = {
-    # still water: fixed cases (H/dx 10 and 20, tank 2H, t* = 5, the same every run),
-    # measured with `python -m pytest tests/test_conformance.py -k still_water`; the band
-    # is the worst case's RMS in %
-    ("monaghan", "still_water", "default"): Finding(
-        "measured RMS 5.34 % at H/dx 10, 4.81 % at H/dx 20 (> 3 %, t* = 5): no wall "
-        "pressure, the truncated kernel next to the wall disturbs the pressure", RMS, (4.0, 7.0)),
-    ("liu-shao", "still_water", "default"): Finding(
-        "measured RMS 4.98 % at H/dx 10 (> 3 %), 2.62 % at H/dx 20 (t* = 5): the repulsion "
-        "(coef 0.01) holds the first row about 1.2 dx off every wall, a large part of the "
-        "depth at H/dx 10; not the t = 0 kick: with scheme.startup_tstar = 0.5 it is 4.79 % "
-        "/ 2.15 %", RMS, (3.5, 6.5)),
-    ("kajtar", "still_water", "default"): Finding(
-        "measured RMS 6.45 % at H/dx 10, 3.77 % at H/dx 20 (> 3 %, t* = 5): no wall "
-        "pressure, the boundary force holds the fluid ~1.2 dx off the wall", RMS, (4.5, 8.5)),
-    # no crossing: launches anywhere along the floor and the block faces since 2026-12-17
-    # (before, only within 8 dx of each segment's lower end), examples independent of the
-    # loaded modules (testing.module_independent_examples); measured with
-    # `python -m pytest tests/test_conformance.py -k no_crossing`
-    ("adami", "no_crossing", "default"): Finding(
-        "measured: 8 particles launched along the floor at 1.98 sqrt(gH), 85 deg off the "
-        "normal, reach a step's face; one ends 0.00106 dx inside it after 130 steps (a "
-        "pressure-only wall; the 0.1 rho0 g H offset does not hold a fast grazing particle)",
-        CROSSED, (1e-4, 0.005)),
-    ("marrone", "no_crossing", "default"): Finding(
-        "measured: the same launch as adami's; a particle ends 0.00619 dx inside the step's "
-        "face after 300 steps (ghost pressure only, free slip)", CROSSED, (1e-3, 0.02)),
-    ("kajtar", "no_crossing", "default"): Finding(
-        "measured: 4 particles launched 0.333 dx off the left wall at 1.27 sqrt(gH), 55.8 deg "
-        "off the normal, cross the step's face by 0.0145 dx after 114 steps",
-        CROSSED, (2e-3, 0.03)),
-    ("monaghan", "no_crossing", "default"): Finding(
-        "measured: 12 particles at rest 0.305 dx above the floor; the r^-12 force that close "
-        "to the wall particles throws them past the relaxed 100 sqrt(gH) guard within "
-        "0.0004 s (diverged: speed): at 0.61 r0 (r0 = dx/2) Monaghan (1994)'s (r0/r)^12 "
-        "is 380",
-        r"^run diverged \(speed\) at t = \S+ s: \d+ particle\(s\) launched at .* from (\S+) dx",
-        (0.25, 0.4)),
-    ("liu-shao", "reflection_symmetry", "default"): Finding(
-        "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
-        "20 steps.  Stations are counted from one end of a wall whose length is no multiple "
-        "of dx, so the mirrored problem has other stations (12.5 dx box: states differ by "
-        "0.40 sqrt(gH) after 20 steps; 12 dx box: 1e-15).  (With edge_repulsion = "
-        "both-sides the first example diverges at step 2: the edge station's 1/y force "
-        "beyond its face, 0.5 dx beside and 0.01 dx above it: 1390 g.)",
-        r"^reflected step: after up to 20 steps [a-z]+ differs by (\S+) ", (1e-9, 0.6)),
-    ("liu-shao", "linear_fields", "mls"): Finding(
-        "measured: 33 of 53 well-surrounded virtual particles miss the linear field (MLS "
-        "falls back to Shepard at its determinant and gain guards), worst error 0.92 of the "
-        "change over h; with both guards off (mls-unguarded) it passes",
-        r"^linear field not reproduced at \d+ of \d+ well-surrounded virtual particles: "
-        r"worst error (\S+) of the change over h", (1e-6, 1.2)),
-}
-
-
-def cases():
-    out = []
-    for scheme in sorted(FACTORIES):
-        for name in testing.default_properties(FACTORIES[scheme]):
-            out.append((scheme, name, "default", {}))
-        for name, label, params in OPT_IN.get(scheme, []):
-            out.append((scheme, name, label, params))
-    return out
-
-
-@pytest.fixture
-def with_kajtar():
-    """Register the example plugin's scheme as its entry point would (undone afterwards)."""
-    kajtar.sphbc_register_schemes(register=sphbc.register_scheme)
-    yield
-    sphbc.unregister_scheme("kajtar")
-
-
-@pytest.mark.parametrize("scheme,prop,label,params", cases(),
-                         ids=[f"{s}-{p}-{lab}" for s, p, lab, _ in cases()])
-def test_conformance(scheme, prop, label, params, request, with_kajtar):
-    """One conformance property for one scheme, by its registered name."""
-    with known_finding(request, FINDINGS.get((scheme, prop, label))):
-        testing.check_property(scheme, prop, params)
+from conformance_common import FACTORIES, FINDINGS, cases, kajtar
 
 
 def test_known_finding_accepts_only_its_failure():
@@ -384,8 +267,32 @@ def test_liu_shao_holds_the_launch_that_crossed_at_a_sharp_edge():
         testing.launch_and_watch(testing.scheme_under_test(FACTORIES[name]), geometry, launch)
     for params in ({}, {"edge_ghosts": "both-faces"}, {"edge_repulsion": "both-sides"}):
         _holds(params, geometry, launch)
-    with pytest.raises(AssertionError, match=r"particle 0 is 0.0\d+ dx behind a wall of the block"):
+    with pytest.raises(AssertionError, match=LET_THROUGH) as err:
         _holds(OLD_EDGES, geometry, launch)
+    assert_within_spread(str(err.value), EDGE_LAUNCH_DEPTH_SPREAD)
+
+
+# The trajectories after a crossing are chaotic: the same launch with its positions scaled
+# by 1 + k 1e-13 (k = 0..5) ends with particle 0 0.0368 / 0.0294 / 0.0515 / 0.0711 dx or
+# particle 2 0.0089 dx behind the block, or diverges (speed) on the way.  So the message is
+# matched by its form and the depth compared with that run-to-run spread (half its least,
+# twice its largest), not pinned to one trajectory's particle and digits.
+LET_THROUGH = (r"^particle \d+ is \S+ dx behind a wall of the block|"
+               r"^run diverged \(speed\) at t = \S+ s: ")
+EDGE_LAUNCH_DEPTH_SPREAD = (0.0089 / 2, 0.0711 * 2)
+# the edge station's launch below: 0.196 dx for every k (the kick is decided before any
+# chaos sets in): -+ 25 %
+EDGE_STATION_DEPTH_SPREAD = (0.196 * 0.75, 0.196 * 1.25)
+
+
+def assert_within_spread(message, spread):
+    """A crossing's depth (``particle N is D dx behind``) within ``spread``; a divergence
+    (the other outcome of the spread) passes as it is."""
+    found = re.search(r"^particle \d+ is (\S+) dx behind", message)
+    if found is not None:
+        depth = float(found.group(1))
+        assert spread[0] <= depth <= spread[1], (
+            f"crossing depth {depth:g} dx outside its run-to-run spread {spread}: {message}")
 
 
 def test_liu_shao_edge_station_does_not_push_beyond_its_face():
@@ -402,8 +309,9 @@ def test_liu_shao_edge_station_does_not_push_beyond_its_face():
     launch = testing.Launch(fluid, (0.1482191297461015, 0.0), (0.0, 1.0),
                             0.0351483373813692, 0.0, 0.0)
     _holds({}, geometry, launch)
-    with pytest.raises(AssertionError, match=r"particle 1 is 0.\d+ dx behind a wall"):
+    with pytest.raises(AssertionError, match=r"^particle \d+ is \S+ dx behind a wall") as err:
         _holds({"edge_repulsion": "both-sides"}, geometry, launch)
+    assert_within_spread(str(err.value), EDGE_STATION_DEPTH_SPREAD)
 
 
 def _small_block_launch():

@@ -206,6 +206,7 @@ def test_bad_fan_out_options_are_one_line_errors(tmp_path, capsys, argv, field):
     assert field in err and "\n" not in err
 
 
+@pytest.mark.slow
 def test_the_last_run_takes_up_the_cores_the_others_left(tmp_path):
     """Local cluster, default threads: when the short run finishes, the long one is offered
     the machine's cores and ends with that many numba threads (2 on the 2-core machine);
@@ -244,6 +245,7 @@ def test_an_existing_scheduler_runs_the_study(tmp_path):
                 xr.testing.assert_identical(a[name], b[name])
 
 
+@pytest.mark.slow
 def test_a_signal_stops_a_cluster_study_and_resume_finishes_it(tmp_path):
     """SIGTERM to ``compare --workers 2``: the runs are cancelled, the cluster closed, exit
     143, no study.nc; the cut-off run's file keeps what it flushed and ``--resume``

@@ -6,6 +6,8 @@ import pytest
 
 from sphbc import reference
 
+pytestmark = pytest.mark.slow  # executes studies/first_hour.ipynb
+
 NOTEBOOK = Path(__file__).resolve().parent.parent / "studies" / "first_hour.ipynb"
 
 

@@ -340,7 +340,7 @@ def still_water(request, tmp_path_factory):
                       "dt_out": 0.05})
 
 
-@pytest.fixture(params=SCHEMES)
+@pytest.fixture(params=[pytest.param(s, marks=pytest.mark.slow) for s in SCHEMES], ids=SCHEMES)
 def dam_break(request, tmp_path_factory):
     """Buchner dam break, resolution 20, t_end 0.9 s, snapshots 0.05 s."""
     scheme = request.param
@@ -352,34 +352,46 @@ def dam_break(request, tmp_path_factory):
 # Physics findings: properties the issue asks for that a scheme does not meet with its
 # documented defaults.  Each is a strict xfail, so the assertion still runs and the suite
 # fails the day the scheme starts meeting it (then delete the entry), and the day it fails
-# otherwise (another message, or the measured value outside the band: conftest.Finding).  Measured values
-# from `python -m pytest tests/test_schemes.py` on 2026-12-13; see studies/RESULTS.md "Findings".
+# otherwise (another message, or the measured value outside the band: conftest.Finding).  Each
+# band is the measured value -+ a stated margin (ONSET_MARGIN for the onsets), never reaching up
+# to the pass threshold, so that an improvement is flagged as well as a worsening; measured with
+# `python -m pytest -n 0 tests/test_schemes.py -k impact_onset` (the value follows "now:" in the
+# KnownFinding's message).
 ONSET = r"^onset t\* = (\S+)$"
+ONSET_MARGIN = 0.03  # t*: P1's onset is fixed before the impact's chaos (about 1 % of it)
+
+
+def onset_band(measured):
+    return (measured - ONSET_MARGIN, measured + ONSET_MARGIN)
+
+
 FINDINGS = {
     ("settles", "monaghan"): Finding(
         "measured 0.180 sqrt(gH) at H/dx = 10: the wall is not in the sums, near-wall pressure "
         "noise keeps the lattice moving and the elastic r^-12 wall does not damp it (0.015 "
         "with scheme.wall_alpha = 0.4, tests/test_monaghan.py)",
-        r"^max speed (\S+) sqrt\(gH\)", (0.05, 0.25)),
+        r"^max speed (\S+) sqrt\(gH\)", (0.180 - 0.06, 0.180 + 0.06)),  # -+ a third
     ("onset", "monaghan"): Finding(
         "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the front reaches the "
-        "wall (studies/RESULTS.md, Findings)", ONSET, (2.74, 2.85)),
+        "wall (studies/RESULTS.md, Findings)", ONSET, onset_band(2.774)),
     ("onset", "adami"): Finding(
         "measured t* = 2.786 at H/dx = 20 (2.721 at 40, 2.693 at 80; 2.940 / 2.806 / 3.021 "
         "with pressure_offset 0): the no-slip wall's viscous term brakes the thin surge tip "
         "along the floor; free slip (no wall viscosity, TrixiParticles' setting) reaches P1 "
-        "at 2.523 at H/dx 40 (studies/RESULTS.md)", ONSET, (2.74, 3.05)),
+        "at 2.523 at H/dx 40 (studies/RESULTS.md); the band excludes 2.940, so reverting the "
+        "offset fails", ONSET, onset_band(2.786)),
     ("stays", "mdbc"): Finding(
         "measured: 1 particle behind a wall at t = 0.9 s (H/dx = 20; 1 at H/dx 40, in a thin "
         "film creeping 0.15 dx through the right wall at 0.14 m/s and back out; "
         "studies/RESULTS.md): the wall's density extrapolated from a sparse film barely "
         "rises, and nothing else stops a particle at p <= 0",
-        r"^(\d+) particles outside the tank", (1, 3)),
+        # a count: 0 passes (the strict xfail flags it), one particle more is allowed
+        r"^(\d+) particles outside the tank", (1, 2)),
     ("onset", "liu-shao"): Finding(
         "measured t* = 2.758 at H/dx = 20 (2.705 at 40): the front reaches the wall on time "
         "but the impact pressure stays below P1's height at first, as in Lobovsky et al.'s "
         "(2014) experiment at the same scaled height (onset 2.754; studies/RESULTS.md)",
-        ONSET, (2.74, 2.85)),
+        ONSET, onset_band(2.758)),
 }
 
 

@@ -129,11 +129,14 @@ def test_kill_9_leaves_the_flushed_snapshots_and_resume_is_bit_for_bit(tmp_path,
     assert proc.returncode == -signal.SIGKILL
     with xr.open_dataset(out) as raw:  # opens as it is
         n = int(raw["progress_snapshots"])
+        flushed_steps = int(raw["progress_steps"])
         assert n >= seen and raw.sizes["time"] == N_SNAP and raw.attrs["status"] == "running"
     with open_run(out) as ds, xr.open_dataset(reference) as ref:
         assert ds.sizes["time"] == n < N_SNAP
         assert ds.attrs["status"] == "running" and ds.attrs["cut_off"] == 1
-        assert ds.attrs["steps"] > 0
+        # the steps of the flushed part only: fewer than the completed run took (a check
+        # that a completed file, or a cut-off one reporting the full run, fails)
+        assert 0 < ds.attrs["steps"] == flushed_steps < ref.attrs["steps"]
         for k in ("x", "y", "u", "v", "rho", "p", "time"):
             np.testing.assert_array_equal(ds[k].values, ref[k].values[:n], err_msg=k)
         m = ds.sizes["probe_time"]
@@ -229,7 +232,7 @@ def test_write_failing_mid_run_keeps_the_flushed_snapshots(tmp_path, reference):
     out = tmp_path / "w.nc"
     done = subprocess.run(sphbc("--t-end", T_END, "--out", str(out)), capture_output=True,
                           text=True, timeout=300, preexec_fn=limited)
-    assert done.returncode != 0
+    assert done.returncode == 2, done.stderr  # docs/options.md: "exit status 2"
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("sphbc: error: writing "), done.stderr
     assert "File too large" in lines[0] and "kept" in lines[0]
@@ -283,6 +286,7 @@ def test_resume_refuses_another_configuration_and_skips_a_finished_run(tmp_path,
 
 
 # ------------------------------------------------------------------ memory
+@pytest.mark.slow
 def test_peak_memory_does_not_grow_with_the_number_of_snapshots(tmp_path):
     """ru_maxrss of a run with 401 snapshots against one with 3 (H/dx 20): the in-memory
     recorder needed about 45 MB more here; streamed, a few MB (measured 6.5)."""

@@ -27,6 +27,8 @@ import sphbc
 from sphbc import metrics
 from upstream_mirror import SHARED, Mirror, upstream_files
 
+pytestmark = pytest.mark.slow  # builds and installs a wheel
+
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = ("pyproject.toml", "README.md", "sphbc", "plugins")
 
