@@ -211,7 +211,7 @@ def front_figure(ds, path=None):
 
 def plot_file(nc_path, out_dir=None, times=None):
     """Write the figures of a run or study file; return the PNG paths."""
-    from ..io.streamed import open_run, say_cut_off
+    from ..io.runfile import open_run, say_cut_off
     ds = open_run(nc_path)  # a cut-off run: what was flushed, said on stderr
     say_cut_off(ds, nc_path)
     out = Path(out_dir or Path(nc_path).parent)

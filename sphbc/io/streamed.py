@@ -20,27 +20,24 @@ attributes, plus ``config_hash``) is written beside it, copied chunk row by chun
 (memory O(particles)), and ``os.replace``\\ d over it.  After each flush a checkpoint
 ``F.nc.checkpoint.npz`` (the run's ``Simulation.checkpoint_state`` and the recorder's
 counters, float64) is written to a temporary file and renamed; ``--resume`` continues
-from it (:func:`run_streamed`).  :func:`open_run` reads either layout.
+from it (:func:`run_streamed`).  :func:`sphbc.io.runfile.open_run` reads either layout; the hash ``--resume`` checks is
+:func:`sphbc.io.fingerprint.config_hash`.
 """
-import functools
-import hashlib
 import json
-import math
 import os
 import shutil
 import signal
-import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import SphbcError
+from .attrs import output_attrs
+from .fingerprint import config_hash, sources_hash  # noqa: F401  (re-exported)
+from .runfile import PROGRESS, open_run, say_cut_off  # noqa: F401  (re-exported)
 from .recorder import SNAPSHOT_FIELDS, coordinate_attrs, probe_attrs
 
-PROGRESS = ("progress_snapshots", "progress_probe_samples", "progress_steps",
-            "progress_rate_evaluations", "progress_wall_time_s")
 FINISHED = ("completed", "diverged", "refused")  # a file's status that --resume skips
 CHUNK_BYTES = 1 << 18  # final file: particle fields in chunks of about 256 KiB (whole snapshots)
 
@@ -53,43 +50,6 @@ def checkpoint_path(path):
     return f"{path}.checkpoint.npz"
 
 
-# ------------------------------------------------------------------------ reading
-def open_run(path):
-    """Open a run file of either layout as the standard dataset (lazily).
-
-    A streaming-layout file (a run still going, or killed) is trimmed to what was flushed;
-    its ``steps``, ``rate_evaluations``, ``wall_time_s`` come from the counters.  A file
-    whose run did not finish (status ``running`` or ``interrupted``) gets ``cut_off = 1``.
-    """
-    import xarray as xr
-    ds = xr.open_dataset(path)
-    if "progress_snapshots" in ds.variables:
-        counts = {k: ds[k].values.item() for k in PROGRESS}
-        attrs = dict(ds.attrs)
-        ds = ds.drop_vars(PROGRESS).isel(time=slice(0, int(counts["progress_snapshots"])),
-                                         probe_time=slice(0, int(counts["progress_probe_samples"])))
-        probe = ds["probe"]
-        ds = ds.assign_coords(probe=("probe", probe.values.astype(str), probe.attrs))
-        attrs.update(steps=int(counts["progress_steps"]),
-                     rate_evaluations=int(counts["progress_rate_evaluations"]),
-                     wall_time_s=round(float(counts["progress_wall_time_s"]), 3))
-        attrs.pop("sphbc_layout", None)
-        ds.attrs = attrs
-    if ds.attrs.get("status") in ("running", "interrupted"):
-        ds.attrs["cut_off"] = 1
-    return ds
-
-
-def say_cut_off(ds, path):
-    """One line on stderr when ``ds`` (from :func:`open_run`) is a run that did not finish."""
-    if ds.attrs.get("cut_off"):
-        t = ds["time"].values
-        upto = f"to t = {float(t[-1]):g} s" if t.size else "none"
-        print(f"sphbc: note: {path} was cut off (status {ds.attrs.get('status')}): "
-              f"{t.size} snapshots, {upto}, of t_end = {ds.attrs.get('t_end', math.nan):g} s",
-              file=sys.stderr)
-
-
 def _file_status(path):
     """(status, config_hash, t_end) of a run file of either layout."""
     import netCDF4
@@ -100,36 +60,6 @@ def _file_status(path):
             return status, get("config_hash"), get("t_end")
     except (OSError, RuntimeError, AttributeError) as exc:
         raise SphbcError(f"--resume: {path} is not a readable sphbc run file: {exc}") from None
-
-
-# ---------------------------------------------------------------------- hashing
-@functools.lru_cache(maxsize=1)
-def sources_hash():
-    """sha256 of the .py files of the sphbc package and of the built-in plugins."""
-    import sphbc
-    import sphbc_plugins
-    h = hashlib.sha256()
-    for pkg in (sphbc, sphbc_plugins):
-        root = Path(pkg.__file__).parent
-        for f in sorted(root.rglob("*.py")):
-            h.update(f"{pkg.__name__}/{f.relative_to(root).as_posix()}\0".encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()
-
-
-def config_hash(sim, recorder, dt_out):
-    """Hash of what makes a run's output: case, scheme, settings, resolution, numerics,
-    probes, dt_out and the package sources (not t_end: a run may be resumed to a later
-    end; not the thread count)."""
-    c = sim.case
-    config = {"case": c.name, "case_params": c.params, "case_toml": c.case_toml,
-              "scheme": sim.scheme_name, "scheme_params": sim.scheme_params,
-              "provider": getattr(getattr(sim, "scheme_info", None), "provider", None),
-              "numerics": sim.numerics, "resolution": sim.resolution, "dt_out": float(dt_out),
-              "probes": [recorder.probe_names, recorder.px.tolist(), recorder.py.tolist()],
-              "sources": sources_hash(), "ensemble": getattr(sim, "ensemble", None)}
-    text = json.dumps(config, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
 # ------------------------------------------------------------------ the writer
@@ -387,7 +317,6 @@ def _field_attrs():
 
 
 def _start_attrs(sim):
-    from ..runner.execute import output_attrs
     attrs = output_attrs(sim)
     return {k: v for k, v in attrs.items() if v is not None}
 
@@ -507,7 +436,6 @@ def run_streamed(sim, recorder, out, t_end, dt_out, progress=None, resume=False)
 
     ``resume`` without a file at ``out`` starts the run afresh.  Sets ``sim.stop_signal``
     (the SIGINT / SIGTERM that stopped the run, or None)."""
-    from ..runner.execute import output_attrs
     chash = config_hash(sim, recorder, dt_out)
     state = None
     if resume and os.path.exists(out):

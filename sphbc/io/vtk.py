@@ -19,7 +19,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..errors import SphbcError
-from .streamed import open_run, say_cut_off
+from .runfile import open_run, say_cut_off
 
 POINT_FIELDS = ("p", "rho")
 

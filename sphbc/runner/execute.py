@@ -3,17 +3,14 @@
 ``run_case(config) -> path`` takes a plain dict so that a study can map it over
 any executor; nothing unpicklable crosses the call.
 """
-import json
-import time
-
 import numba
 
-from .. import __version__
 from ..cases.builtin import CASES, build_case, is_case_file
 from ..errors import ConfigError, PluginError
-from ..core.numerics import NUMERICS, PROBE_METHOD
+from ..core.numerics import NUMERICS
 from ..contract.params import resolve
-from ..io.recorder import Recorder, json_attr
+from ..io.attrs import case_attrs, output_attrs  # noqa: F401  (re-exported)
+from ..io.recorder import Recorder
 from ..contract.registry import load_schemes
 from ..core.solver import Simulation
 
@@ -107,53 +104,6 @@ def perturb_member(sim, member, perturb, seed):
 def _check_resolution(resolution):
     if not isinstance(resolution, int) or isinstance(resolution, bool) or not 4 <= resolution <= 1000:
         raise ConfigError(f"resolution = {resolution!r}: must be an integer H/dx in [4, 1000]")
-
-
-def case_attrs(case):
-    """Attributes that describe the case beyond its name: the obstacles' solid outlines
-    (read by :func:`sphbc.metrics.outside_count`) and a case file's path and text."""
-    attrs = {}
-    if case.obstacles:
-        attrs["obstacles"] = json.dumps([[list(map(float, p)) for p in o] for o in case.obstacles])
-    if case.case_file or case.case_toml:
-        attrs["case_file"] = case.case_file
-        attrs["case_toml"] = case.case_toml
-    return attrs
-
-
-def output_attrs(sim):
-    """Global attributes of a finished run."""
-    extra = {}
-    for d in sim.hook.sphbc_output_attrs(sim=sim):
-        extra.update(d or {})
-    numerics = dict(sim.numerics, probe_method=PROBE_METHOD)
-    attrs = {
-        "Conventions": "CF-1.10",
-        "title": f"sphbc {sim.case.name} with boundary scheme {sim.scheme_name}",
-        "case": sim.case.name,
-        "case_params": json_attr(sim.case.params),
-        "scheme": sim.scheme_name,
-        "scheme_provider": sim.scheme_info.provider,
-        "scheme_params": json_attr(sim.scheme_params),
-        "numerics": json_attr(numerics),
-        "resolution": sim.resolution,
-        "H": sim.H, "dx": sim.dx, "h": sim.h, "c0": sim.c0, "rho0": sim.rho0, "g": sim.g,
-        "tank_length": sim.case.tank_length, "tank_height": sim.case.tank_height,
-        "t_end": sim.t_end,
-        "steps": sim.step_count,
-        "rate_evaluations": sim.evaluations,
-        "wall_time_s": round(sim.wall_time, 3),
-        "threads": numba.get_num_threads(),
-        "sphbc_version": __version__,
-        "status": sim.status,
-        "history": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()) + " sphbc run",
-        **case_attrs(sim.case),
-    }
-    for k, v in (getattr(sim, "ensemble", None) or {}).items():
-        attrs[k] = v
-    for k, v in extra.items():
-        attrs.setdefault(k, v if isinstance(v, (str, int, float)) else json.dumps(v))
-    return attrs
 
 
 def run_case(config):

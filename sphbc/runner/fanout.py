@@ -66,11 +66,10 @@ def run_one(config, threads=None, token=None, follow_offers=False):
     if threads:
         config = dict(config, threads=int(threads))
     if follow_offers:
-        _OFFERED[0] = 0  # an offer made to this worker's previous run lapses
         inner = config.get("progress")
 
         def progress(t):
-            _take_offer()
+            _take_offer(token)
             if inner is not None:
                 inner(t)
         config = dict(config, progress=progress)
@@ -83,6 +82,8 @@ def run_one(config, threads=None, token=None, follow_offers=False):
         return Outcome(None, refused=str(exc))
     except Exception as exc:  # a plugin or core bug: the other runs go on
         return Outcome(None, failed=f"{type(exc).__name__}: {exc}")
+    finally:
+        _OFFERED.pop(token, None)
     if sim is None:  # resume: finished already, kept as it is
         return Outcome(None, path=path)
     signum = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
@@ -95,19 +96,20 @@ def _done_mark(config, token):
     return None if token is None or not config.get("out") else f"{config['out']}.{token}.done"
 
 
-# in a worker: the numba threads offered to the run going on here (0: none offered)
-_OFFERED = [0]
+# in a worker: the numba threads offered to runs, by the run's token (an offer may arrive
+# before its run has started on the worker, and one for another run is never taken)
+_OFFERED = {}
 
 
-def _accept_offer(threads):
-    """Run in a worker by :func:`_offer_cores` (through ``Client.run``)."""
-    _OFFERED[0] = int(threads)
+def _accept_offer(offers):
+    """Run in a worker by :func:`_offer_cores` (through ``Client.run``): {token: threads}."""
+    _OFFERED.update({token: int(n) for token, n in offers.items()})
 
 
-def _take_offer():
+def _take_offer(token):
     """In the run's own thread (numba's thread count is per thread), at each step: use the
-    threads offered, at most the ones numba started."""
-    n = _OFFERED[0]
+    threads offered to this run, at most the ones numba started."""
+    n = _OFFERED.get(token, 0)
     if n:
         import numba
         n = min(n, numba.config.NUMBA_NUM_THREADS)
@@ -120,16 +122,18 @@ def local_cores():
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
-def _offer_cores(client, futures, cores):
-    """Once fewer runs are left than ``cores``, offer each worker running one of them
-    cores // runs-left numba threads."""
+def _offer_cores(client, futures, cores, tokens):
+    """Once fewer runs are left than ``cores``, offer each of them (on the workers that
+    hold them; ``tokens``: the runs' tokens by future key) cores // runs-left numba
+    threads."""
     left = {f.key for f in futures if not f.done()}
     if not left or cores // len(left) < 2:
         return
     busy = [w for w, keys in client.processing().items() if left & set(keys)]
     try:
         if busy:
-            client.run(_accept_offer, cores // len(left), workers=busy)
+            client.run(_accept_offer, {tokens[k]: cores // len(left) for k in left},
+                       workers=busy)
     except Exception:  # a worker gone meanwhile: the offer is only an offer
         pass
 
@@ -203,6 +207,7 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                                      key=f"sphbc-run-{i}-{_key(label)}", pure=False)
                        for i, (c, label) in enumerate(zip(configs, labels))]
             index = {f.key: i for i, f in enumerate(futures)}
+            tokens = {f.key: f"{token}-{i}" for i, f in enumerate(futures)}
             outcomes = [None] * len(configs)
             with _bar(len(configs), progress) as bar, _term_as_interrupt() as term:
                 try:
@@ -217,7 +222,7 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                         outcomes[i] = _label(outcome, labels[i])
                         bar.update()
                         if offers:
-                            _offer_cores(client, futures, cores)
+                            _offer_cores(client, futures, cores, tokens)
                         if outcome.signal:
                             raise Interrupted(labels[i], outcome.signal,
                                               [o for o in outcomes if o])

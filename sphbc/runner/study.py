@@ -81,7 +81,7 @@ def _scheme_member(label):
 def combine(paths):
     """Concatenate single-run datasets {scheme: path} along a new ``scheme`` dimension (in
     memory; :func:`write_study` writes the same to a file with bounded memory)."""
-    from ..io.streamed import open_run
+    from ..io.runfile import open_run
     return _combine_datasets({s: open_run(p).load() for s, p in paths.items()})
 
 
@@ -141,7 +141,7 @@ def write_study(paths, study_path):
     grow with schemes x snapshots."""
     import netCDF4
     from ..io.recorder import SNAPSHOT_FIELDS
-    from ..io.streamed import open_run
+    from ..io.runfile import open_run
     cache = netCDF4.get_chunk_cache()
     # no HDF5 chunk cache for the files opened here: it would keep every chunk read (the
     # whole run) and every chunk written; whole chunks are read and written instead
@@ -287,7 +287,7 @@ def summarise(paths, refused, out_dir, times=None):
     completed members (:mod:`sphbc.ensemble`) and ``overlap.md`` whether two schemes'
     ranges overlap."""
     from ..analysis.plots import plot_file
-    from ..io.streamed import open_run
+    from ..io.runfile import open_run
     study_path = Path(out_dir) / "study.nc"
     write_study(paths, study_path)
     rows = []

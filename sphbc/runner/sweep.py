@@ -81,7 +81,7 @@ def run_sweep(path, out_dir=None, workers=None, scheduler=None, threads=None, re
     """Run the sweep file ``path``; return (rows, sweep.nc path)."""
     import xarray as xr
     from .fanout import fan_out
-    from ..io.streamed import open_run
+    from ..io.runfile import open_run
     from .study import run_metrics, write_table
     spec, points = load_sweep(path)
     out_dir = Path(out_dir or f"sweep-{Path(path).stem}")
