@@ -138,7 +138,8 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
     import pandas as pd
     import xarray as xr
     from .runner.progress import Progress
-    from .contract.registry import load_schemes
+    from .contract.registry import check_scheme_names, load_schemes
+    from .runner.fanout import check_target
     from .runner.study import compare as study_compare
     config = _config(case, None, resolution, t_end, dt_out, probes, settings, threads)
     if schemes is None:
@@ -147,14 +148,8 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
         schemes = [s.strip() for s in schemes.split(",") if s.strip()]
     if not schemes or not all(isinstance(s, str) for s in schemes):
         raise ConfigError(f"schemes = {schemes!r}: must be scheme names (sphbc schemes)")
-    known = load_schemes()
-    unknown = [s for s in schemes if s not in known]
-    if unknown:
-        raise ConfigError(f"schemes: {unknown[0]!r} is not a scheme; registered: "
-                          + ", ".join(sorted(known)))
-    if workers is not None and (isinstance(workers, bool) or not isinstance(
-            workers, numbers.Integral) or workers < 1):
-        raise ConfigError(f"workers = {workers!r}: must be None or an integer >= 1")
+    check_scheme_names(schemes)
+    check_target(workers, scheduler)
     out_dir = os.fspath(out) if out is not None else str(_temp_dir() / "compare")
     serial = workers is None and scheduler is None
     bar = Progress(enabled=True) if progress and serial else None

@@ -77,23 +77,20 @@ def cmd_run(args):
           f"{sim.step_count} steps, wall time {sim.wall_time:.1f} s, "
           f"{rate:.3g} particle-steps/s -> {path}")
     if sim.status == "interrupted":  # 130 after SIGINT, 143 after SIGTERM (shell convention)
-        return 128 + (getattr(sim, "stop_signal", None) or 2)
+        return 128 + (sim.stop_signal or 2)
     return 0 if sim.status in ("completed",) else 1
 
 
 def cmd_compare(args):
-    from .contract.registry import load_schemes
+    from .contract.registry import check_scheme_names, load_schemes
+    from .runner.fanout import check_target
     from .runner.study import compare
     settings = {k: parse_value(v) for k, v in (_key_value(s, "--set") for s in args.set)}
     probes = dict(_probe(p) for p in args.probe)
-    schemes = args.schemes.split(",") if args.schemes else sorted(load_schemes())
+    schemes = (check_scheme_names(args.schemes.split(","), "--schemes") if args.schemes
+               else sorted(load_schemes()))
     out = args.out or f"compare-{case_label(args.case)}"
-    catalogue = load_schemes()
-    unknown = [s for s in schemes if s not in catalogue]
-    if unknown:
-        raise SphbcError(f"--schemes: {unknown[0]!r} is not a scheme; registered: "
-                         + ", ".join(sorted(catalogue)))
-    _check_fan_out(args)
+    check_target(args.workers, args.scheduler, "--")
     from .runner.study import StudyInterrupted
     try:
         path, rows = compare(args.case, schemes, out, workers=args.workers,
@@ -115,11 +112,11 @@ def cmd_compare(args):
 
 
 def cmd_sweep(args):
-    from .runner.fanout import Interrupted
+    from .runner.fanout import Interrupted, check_target
     from .runner.sweep import run_sweep
     if not os.path.exists(args.file):
         raise SphbcError(f"sweep file {args.file!r} does not exist")
-    _check_fan_out(args)
+    check_target(args.workers, args.scheduler, "--")
     try:
         rows, path = run_sweep(args.file, args.out, workers=args.workers,
                                scheduler=args.scheduler, threads=args.threads,
@@ -175,14 +172,6 @@ def fan_out_arguments(parser):
     parser.add_argument("--threads", type=int, default=None,
                         help="numba threads per run (default: all cores serially; 1 per "
                         "worker, the free cores shared among the last runs of a local cluster)")
-
-
-def _check_fan_out(args):
-    if args.workers is not None and args.workers < 1:
-        raise SphbcError(f"--workers = {args.workers}: must be >= 1")
-    if args.workers is not None and args.scheduler:
-        raise SphbcError("--workers and --scheduler: give one (a local cluster, or an "
-                         "existing scheduler's address)")
 
 
 def build_parser():

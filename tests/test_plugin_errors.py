@@ -335,3 +335,30 @@ def test_a_hook_that_raises_exits_2_from_the_cli(registered, capsys, tmp_path):
     assert rc == 2 and "Traceback" not in err
     assert err.strip().endswith("sphbc_boundary_forces raised ZeroDivisionError: division by "
                                 "zero in my kernel")
+
+
+class Counting:
+    """Announces one scheme and counts how often it is asked to."""
+
+    def __init__(self, name):
+        self.name, self.calls = name, 0
+
+    @sphbc.hookimpl
+    def sphbc_register_schemes(self, register):
+        self.calls += 1
+        register(self.name, object, f"scheme {self.name}")
+
+
+def test_the_catalogue_is_built_once_for_a_set_of_plugins(entry_points, registered):
+    """Calls of load_schemes do not ask the plugins again while the same plugin modules are
+    installed; another plugin appearing rebuilds it; runtime schemes are seen at once."""
+    first = Counting("first-scheme")
+    entry_points(FakeEntryPoint("first", first))
+    a, b = sphbc.load_schemes(), sphbc.load_schemes()
+    assert first.calls == 1 and a == b and a["first-scheme"] is b["first-scheme"]
+    registered("runtime-scheme", object)
+    assert set(sphbc.load_schemes()) == {"first-scheme", "runtime-scheme"} and first.calls == 1
+    second = Counting("second-scheme")
+    entry_points(FakeEntryPoint("first", first), FakeEntryPoint("second", second))
+    assert set(sphbc.load_schemes()) == {"first-scheme", "second-scheme", "runtime-scheme"}
+    assert first.calls == 2 and second.calls == 1

@@ -8,7 +8,6 @@ import pytest
 
 from sphbc import cli
 
-from conftest import Finding, known_finding
 
 HEAD = 'case = "hydrostatic"\nt_end = 0.01\n'
 
@@ -66,23 +65,14 @@ def test_a_point_out_of_range_is_a_refused_row_and_the_others_run(tmp_path, caps
         "scheme=mirror_resolution=8_alpha=0.02.nc"]
 
 
-COLLIDING_POINTS = Finding(
-    "measured: a grid listing a value twice (scheme = [\"mirror\", \"mirror\"]) runs both "
-    "points into one file (scheme=mirror_resolution=8.nc), then stops with a traceback, "
-    "\"ValueError: cannot convert a DataFrame with a non-unique MultiIndex into xarray\", "
-    "and no sweep.nc; sphbc/sweep.py does not check that the points' file names differ",
-    r"non-unique MultiIndex")
-
-
-def test_points_that_would_share_a_file_are_refused_before_any_run(tmp_path, capsys, request):
+def test_points_that_would_share_a_file_are_refused_before_any_run(tmp_path, capsys):
     """Two points named alike would write one file (in parallel, over each other); the
-    sweep should refuse them in one line (exit 2) naming the file, before anything runs."""
-    with known_finding(request, COLLIDING_POINTS):
-        rc, err, out = sweep(tmp_path, capsys, HEAD + '''
-            [grid]
-            scheme = ["mirror", "mirror"]
-            resolution = [8]
-        ''')
-        assert rc == 2, f"sweep with two points named scheme=mirror_resolution=8: {rc}"
-        assert len(err.splitlines()) == 1 and "scheme=mirror_resolution=8" in err, err
-        assert not list(out.glob("*.nc")) if out.exists() else True
+    sweep refuses them in one line (exit 2) naming the file, before anything runs."""
+    rc, err, out = sweep(tmp_path, capsys, HEAD + '''
+        [grid]
+        scheme = ["mirror", "mirror"]
+        resolution = [8]
+    ''')
+    assert rc == 2, f"sweep with two points named scheme=mirror_resolution=8: {rc}"
+    assert len(err.splitlines()) == 1 and "scheme=mirror_resolution=8.nc" in err, err
+    assert not out.exists() or not list(out.glob("*.nc"))

@@ -18,7 +18,7 @@ import numpy as np
 import pluggy
 
 from . import hookspecs
-from ..errors import PluginError, SphbcError
+from ..errors import ConfigError, PluginError, SphbcError
 from .hookspecs import BOUNDARY_HOOKS
 from .particles import FIELDS, ParticleSet
 
@@ -86,21 +86,51 @@ def _add(catalogue, info):
     catalogue[info.name] = info
 
 
+# the installed schemes of the last set of plugin modules seen: {key: catalogue}
+_installed = {}
+
+
 def load_schemes():
-    """Return {name: SchemeInfo} for every installed and runtime-registered scheme."""
-    pm = _new_manager()
+    """Return {name: SchemeInfo} for every installed and runtime-registered scheme.
+
+    The installed part is built once for a given set of plugin modules (the ``sphbc``
+    entry points, filtered by SPHBC_BUILTIN_ONLY, each imported once by Python): their
+    registration runs again only when that set changes (a plugin installed meanwhile).
+    The runtime schemes (:func:`register_scheme`, :func:`unregister_scheme`) are added to
+    it on every call."""
     builtin_only = os.environ.get("SPHBC_BUILTIN_ONLY", "") not in ("", "0")
+    modules = _plugin_modules(builtin_only)
+    key = tuple((name, id(module)) for name, module in modules)
+    if key not in _installed:
+        _installed.clear()
+        _installed[key] = _installed_schemes(modules)
+    catalogue = dict(_installed[key])
+    for info in _runtime.values():
+        _add(catalogue, info)
+    return catalogue
+
+
+def _plugin_modules(builtin_only):
+    """[(entry-point name, module)] of the ``sphbc`` entry points (imported)."""
+    modules = []
     for ep in entry_points(group="sphbc"):
         if builtin_only and (ep.dist is None or ep.dist.name != "sphbc"):
             continue
         try:
-            module = ep.load()
+            modules.append((ep.name, ep.load()))
         except Exception as exc:  # a broken third-party plugin must name itself
             raise PluginError(f"plugin {ep.name!r} ({ep.value}) failed to import: "
                               f"{type(exc).__name__}: {exc}") from None
+    return modules
+
+
+def _installed_schemes(modules):
+    """{name: SchemeInfo} that the plugin modules register (each module once)."""
+    pm = _new_manager()
+    for name, module in modules:
         if pm.is_registered(module):
             continue
-        _register_plugin(pm, module, ep.name)
+        _register_plugin(pm, module, name)
     _check_pending(pm)
     catalogue: dict[str, SchemeInfo] = {}
     for impl in pm.hook.sphbc_register_schemes.get_hookimpls():
@@ -113,9 +143,18 @@ def load_schemes():
         except Exception as exc:
             raise PluginError(f"plugin {impl.plugin_name!r}: sphbc_register_schemes raised "
                               f"{type(exc).__name__}: {exc}") from None
-    for info in _runtime.values():
-        _add(catalogue, info)
     return catalogue
+
+
+def check_scheme_names(names, spelled="schemes"):
+    """The one check of a list of scheme names given by a user (``spelled``: how the entry
+    point spells the input, ``--schemes`` or ``schemes``): each must be registered."""
+    known = load_schemes()
+    unknown = [s for s in names if s not in known]
+    if unknown:
+        raise ConfigError(f"{spelled}: {unknown[0]!r} is not a scheme; registered: "
+                          + ", ".join(sorted(known)))
+    return list(names)
 
 
 def register_scheme(name, factory, description, params=None):

@@ -41,6 +41,10 @@ class Diverged(Exception):
     """Raised inside the loop when the state leaves the physical range."""
 
 
+class _StopRequested(Exception):
+    """Raised inside the loop after a step when :meth:`Simulation.request_stop` was called."""
+
+
 class Simulation:
     """One run of one case with one boundary scheme and any number of observers."""
 
@@ -75,8 +79,20 @@ class Simulation:
         self._fluid_grid = None
         self._kept_queries = {}  # the fluid grid's kept candidate lists, by query size
         self._rates = None  # leapfrog: (drho, ax, ay) of the last evaluation
+        # set by whoever runs it (sphbc.runner.execute, sphbc.io.streamed) and read back
+        self.scheme_info = None  # the registry's SchemeInfo of the scheme (its provider)
+        self.ensemble = None  # an ensemble member's {"member", "seed", "perturb_dx"}
+        self.t_end = None  # the end time of the run under way or last run
+        self.status = None  # None before a run, "running", then the run's outcome
+        self.stop_requested = False  # set (request_stop) to end the run after this step
+        self.stop_signal = None  # the SIGINT / SIGTERM that stopped a streamed run
         self.pm = run_manager(scheme_name, scheme_plugin, observers)
         self.hook = self.pm.hook
+
+    def request_stop(self):
+        """Ask the run to stop after the step under way (its observers' ``step_end`` done):
+        :meth:`run` returns with status ``interrupted``."""
+        self.stop_requested = True
 
     def add_plugin(self, plugin, name=None):
         """Add an observer after construction (refused if it is a second boundary scheme)."""
@@ -327,13 +343,15 @@ class Simulation:
                     if reason:
                         raise Diverged(f"diverged: {reason} at t={self.t:.6g}")
                     self.hook.sphbc_step_end(sim=self)
+                    if self.stop_requested:
+                        raise _StopRequested
                     if landing:
                         self.reset_lists()
                     if progress is not None:
                         progress(self.t)
         except Diverged as exc:
             status = str(exc)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, _StopRequested):
             status = "interrupted"
         self.wall_time = time.perf_counter() - start
         self.status = status

@@ -50,7 +50,7 @@ def output_attrs(sim):
         "history": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()) + " sphbc run",
         **case_attrs(sim.case),
     }
-    for k, v in (getattr(sim, "ensemble", None) or {}).items():
+    for k, v in (sim.ensemble or {}).items():
         attrs[k] = v
     for k, v in extra.items():
         attrs.setdefault(k, v if isinstance(v, (str, int, float)) else json.dumps(v))

@@ -27,9 +27,9 @@ def config_hash(sim, recorder, dt_out):
     c = sim.case
     config = {"case": c.name, "case_params": c.params, "case_toml": c.case_toml,
               "scheme": sim.scheme_name, "scheme_params": sim.scheme_params,
-              "provider": getattr(getattr(sim, "scheme_info", None), "provider", None),
+              "provider": sim.scheme_info.provider if sim.scheme_info else None,
               "numerics": sim.numerics, "resolution": sim.resolution, "dt_out": float(dt_out),
               "probes": [recorder.probe_names, recorder.px.tolist(), recorder.py.tolist()],
-              "sources": sources_hash(), "ensemble": getattr(sim, "ensemble", None)}
+              "sources": sources_hash(), "ensemble": sim.ensemble}
     text = json.dumps(config, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:32]

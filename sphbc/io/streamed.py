@@ -116,10 +116,10 @@ class StreamWriter:
         self._write_checkpoint(sim, rec)
 
     def step_end(self, sim):
-        """After every step: a pending SIGINT / SIGTERM stops the run here (the step and its
-        flush are done); Simulation.run makes it status ``interrupted``."""
+        """After every step: a pending SIGINT / SIGTERM asks the run to stop here (the step
+        and its flush are done; :meth:`Simulation.request_stop`), status ``interrupted``."""
         if self.stop is not None and self.stop.signum is not None:
-            raise KeyboardInterrupt
+            sim.request_stop()
 
     # at the end
     def finish(self, sim, rec, attrs):
@@ -379,7 +379,7 @@ def finalise(src_path, dst_path, attrs):
 class StopSignals:
     """While a run goes: the first SIGINT or SIGTERM is noted (the run stops after the
     step under way, :meth:`StreamWriter.step_end`), a second raises KeyboardInterrupt at
-    once.  Installed only in the main thread; the previous handlers come back on exit."""
+    once (the loop ends at once, status ``interrupted``).  Installed only in the main thread; the previous handlers come back on exit."""
 
     def __enter__(self):
         self.signum = None

@@ -223,26 +223,25 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     try:
         for _ in range(repeat):
             ev0, st0, t_sim0 = sim.evaluations, sim.step_count, sim.t
-            rb0 = getattr(sim, "list_rebuilds", 0)
+            rb0 = sim.list_rebuilds
             sums.total = hooks.total = 0.0
             t0 = time.perf_counter()
             _advance(sim, steps)
             blocks.append((time.perf_counter() - t0, sums.total, hooks.total,
                            sim.evaluations - ev0, sim.step_count - st0,
-                           getattr(sim, "list_rebuilds", 0) - rb0, sim.t - t_sim0))
+                           sim.list_rebuilds - rb0, sim.t - t_sim0))
     finally:
         sums.restore()
     # the fastest block: the machine's other load only ever slows a block down
     wall, sum_t, hook_t, ev, st, rebuilt, simulated = min(blocks)
     n = sim.fluid.n
     nf, nv = mean_neighbours(sim)
-    rebuilds = getattr(sim, "list_rebuilds", None)
     res = {
         "case": case, "scheme": scheme, "resolution": resolution, "t_start": t_start,
         "t": sim.t, "steps": st, "fluid_particles": n, "virtual_particles": sim.virtual.n,
         "mean_fluid_neighbours": round(nf, 2), "mean_virtual_neighbours": round(nv, 2),
         "evaluations_per_step": ev / st,
-        "list_rebuilds_per_step": ev / st if rebuilds is None else rebuilt / st,
+        "list_rebuilds_per_step": rebuilt / st,
         "ms_per_step": 1e3 * wall / st,
         "particle_evaluations_per_s": n * ev / wall,
         "particle_steps_per_s": n * st / wall,

@@ -11,6 +11,7 @@ from ..core.numerics import NUMERICS
 from ..contract.params import resolve
 from ..io.attrs import case_attrs, output_attrs  # noqa: F401  (re-exported)
 from ..io.recorder import Recorder
+from .config import DEFAULT_PERTURB, RunConfig, check_member, check_resolution  # noqa: F401
 from ..contract.registry import load_schemes
 from ..core.solver import Simulation
 
@@ -52,7 +53,7 @@ def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes
     the_case = build_case(case, case_given)
     if resolution is None:
         resolution = the_case.resolution or 40
-    _check_resolution(resolution)
+    check_resolution(resolution)
     numerics = resolve(NUMERICS, {**the_case.numerics, **numerics_given})
     schemes = load_schemes() if schemes is None else schemes
     scheme = scheme or the_case.scheme or DEFAULT_SCHEME
@@ -78,21 +79,18 @@ def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes
     return sim, recorder
 
 
-DEFAULT_PERTURB = 0.05  # ensemble members' initial displacement, in dx (studies/RESULTS.md)
-
-
 def perturb_member(sim, member, perturb, seed):
     """Ensemble member ``member`` of a run: every fluid particle's initial position moved by
     a displacement drawn uniformly in [-perturb, perturb] dx in x and in y, from a generator
     seeded by (seed, member); member 0 is left unperturbed.  Density and pressure stay
     those of the lattice (the displacement is far below dx).  Recorded in ``sim.ensemble``
     (the output's attributes and the resume hash)."""
+    check_member(member, perturb, seed)
+    _perturb(sim, member, perturb, seed)
+
+
+def _perturb(sim, member, perturb, seed):
     import numpy as np
-    for name, value, low, high in (("member", member, 0, 10 ** 6), ("seed", seed, 0, 2 ** 63 - 1)):
-        if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
-            raise ConfigError(f"{name} = {value!r}: must be an integer in [{low}, {high}]")
-    if not (isinstance(perturb, (int, float)) and 0.0 <= perturb <= 0.25):
-        raise ConfigError(f"perturb = {perturb!r}: must be in [0, 0.25] (dx)")
     if member > 0 and perturb > 0:
         rng = np.random.default_rng([seed, member])
         d = rng.uniform(-perturb, perturb, size=(2, sim.fluid.n)) * sim.dx
@@ -101,44 +99,32 @@ def perturb_member(sim, member, perturb, seed):
     sim.ensemble = {"member": member, "seed": seed, "perturb_dx": float(perturb)}
 
 
-def _check_resolution(resolution):
-    if not isinstance(resolution, int) or isinstance(resolution, bool) or not 4 <= resolution <= 1000:
-        raise ConfigError(f"resolution = {resolution!r}: must be an integer H/dx in [4, 1000]")
-
-
 def run_case(config):
-    """Run one configuration dict and write its netCDF file; return the path.
-
-    Keys: case, scheme, resolution, t_end (None: case default), dt_out, out,
-    settings (dict), probes ({name: (x, y)}), threads, progress (callable(t) or None),
-    resume (continue ``out`` from its checkpoint: :func:`sphbc.stream.run_streamed`).
-    """
+    """Run one configuration (a :class:`~sphbc.runner.config.RunConfig`, or a dict of its
+    fields) and write its netCDF file; return the path."""
     return execute(config)[1]
 
 
 def execute(config):
     """As :func:`run_case`, returning (Simulation, path); (None, path) when ``resume``
     finds the run finished already."""
-    threads = config.get("threads")
-    if threads:
-        if not 1 <= int(threads) <= numba.config.NUMBA_NUM_THREADS:
-            raise ConfigError(f"threads = {threads}: must be in [1, {numba.config.NUMBA_NUM_THREADS}]")
-        numba.set_num_threads(int(threads))
-    sim, recorder = prepare(config.get("case", "dambreak"), config.get("scheme"),
-                            config.get("resolution"), config.get("settings"),
-                            config.get("probes"), config.get("observers", ()))
-    if config.get("member") is not None:
-        perturb_member(sim, config["member"], config.get("perturb", DEFAULT_PERTURB),
-                       config.get("seed", 0))
-    t_end = sim.case.t_end if config.get("t_end") is None else config.get("t_end")
-    dt_out = config.get("dt_out", 0.01)
+    c = RunConfig.of(config)
+    if c.threads:
+        if not 1 <= c.threads <= numba.config.NUMBA_NUM_THREADS:
+            raise ConfigError(f"threads = {c.threads}: must be in [1, "
+                              f"{numba.config.NUMBA_NUM_THREADS}]")
+        numba.set_num_threads(int(c.threads))
+    sim, recorder = prepare(c.case, c.scheme, c.resolution, c.settings, c.probes, c.observers)
+    if c.member is not None:
+        _perturb(sim, c.member, c.perturb, c.seed)
+    t_end = sim.case.t_end if c.t_end is None else c.t_end
     if not t_end > 0:
         raise ConfigError(f"t_end = {t_end}: must be > 0")
-    if not 0 < dt_out <= t_end:
-        raise ConfigError(f"dt_out = {dt_out}: must be > 0 and <= t_end = {t_end:g}")
-    out = config.get("out") or f"{sim.case.name}-{sim.scheme_name}.nc"
-    # streamed to disk as it runs; SIGINT/SIGTERM stop it as "interrupted" (sphbc.stream)
+    if not c.dt_out <= t_end:
+        raise ConfigError(f"dt_out = {c.dt_out}: must be > 0 and <= t_end = {t_end:g}")
+    out = c.out or f"{sim.case.name}-{sim.scheme_name}.nc"
+    # streamed to disk as it runs; SIGINT/SIGTERM stop it as "interrupted" (sphbc.io.streamed)
     from ..io.streamed import run_streamed
-    ran = run_streamed(sim, recorder, out, t_end, dt_out, progress=config.get("progress"),
-                       resume=bool(config.get("resume")))
+    ran = run_streamed(sim, recorder, out, t_end, c.dt_out, progress=c.progress,
+                       resume=bool(c.resume))
     return (sim if ran else None), out

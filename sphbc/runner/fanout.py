@@ -22,6 +22,7 @@ SIGTERM (serial), or a Ctrl-C in this process, stops the fan-out: nothing more s
 :class:`Interrupted` is raised after the finished runs are counted.
 """
 import logging
+import numbers
 import os
 import signal
 import sys
@@ -30,6 +31,8 @@ import uuid
 import warnings
 from contextlib import contextmanager
 from dataclasses import dataclass
+
+from ..errors import ConfigError
 
 
 @dataclass
@@ -86,7 +89,7 @@ def run_one(config, threads=None, token=None, follow_offers=False):
         _OFFERED.pop(token, None)
     if sim is None:  # resume: finished already, kept as it is
         return Outcome(None, path=path)
-    signum = (getattr(sim, "stop_signal", None) or 2) if sim.status == "interrupted" else None
+    signum = (sim.stop_signal or 2) if sim.status == "interrupted" else None
     if done is not None and signum is None:
         open(done, "w").close()
     return Outcome(None, path=path, signal=signum)
@@ -138,6 +141,18 @@ def _offer_cores(client, futures, cores, tokens):
         pass
 
 
+def check_target(workers, scheduler, spelled=""):
+    """The one check of where a user asks runs to go (``spelled``: the entry point's prefix
+    of the option names, ``--`` on the command line): ``workers`` an integer >= 1 or None,
+    and not together with ``scheduler``."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(
+            workers, numbers.Integral) or workers < 1):
+        raise ConfigError(f"{spelled}workers = {workers!r}: must be an integer >= 1")
+    if workers is not None and scheduler:
+        raise ConfigError(f"{spelled}workers and {spelled}scheduler: give one (a local "
+                          "cluster, or an existing scheduler's address)")
+
+
 def fan_out(configs, labels=None, workers=None, scheduler=None, threads=None, progress=True):
     """Run every config; return [:class:`Outcome`] in the order given.
 
@@ -180,8 +195,6 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
     except ImportError:
         raise ConfigError("--workers/--scheduler need dask.distributed: pip install "
                           "distributed") from None
-    if workers is not None and workers < 1:
-        raise ConfigError(f"workers = {workers}: must be >= 1")
     offers = threads is None and scheduler is None  # this machine's cores, shared out
     threads = 1 if threads is None else threads
     cores = local_cores()

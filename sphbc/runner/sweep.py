@@ -53,6 +53,12 @@ def load_sweep(path):
     settings = spec.get("settings", {})
     if not isinstance(settings, dict):
         raise ConfigError(f"sweep file {path}: [settings] must be a table of KEY = VALUE")
+    seen = set()
+    for point in points:  # each point writes the file named by its values
+        if _slug(point) in seen:
+            raise ConfigError(f"sweep file {path}: two points would write "
+                              f"{_slug(point)}.nc (a value listed twice?)")
+        seen.add(_slug(point))
     return spec, points
 
 
