@@ -5,7 +5,7 @@ __version__ = "0.1.0"
 
 # numba's OpenMP threads sleep between parallel loops unless the user says otherwise:
 # with any other process busy on the cores, spinning threads slow a step several times
-# over (studies/RESULTS.md, Speed).  On a machine of one's own spinning is faster:
+# over (studies/speed/).  On a machine of one's own spinning is faster:
 # docs/options.md says how (GOMP_SPINCOUNT).  Set before numba loads.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 

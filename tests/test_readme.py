@@ -4,7 +4,7 @@ Every ``sphbc ...`` line and every ```python block in the code blocks of README.
 runs, shortened the one documented way: H/dx 10 and an end time of 0.05 s
 (``--resolution``/``--t-end``, ``resolution=``/``t_end=``).  Left out, by name: usage
 synopses (placeholders in capitals or brackets), the test command itself, the studies
-(minutes each; studies/RESULTS.md) and the example plugin's lines (tests/test_example_plugin.py).
+(minutes each; studies/<study>/) and the example plugin's lines (tests/test_example_plugin.py).
 docs/plugins.md's python blocks run in tests/test_plugin_guide.py.
 """
 import contextlib

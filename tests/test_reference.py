@@ -5,6 +5,7 @@ serving each upstream file in its own format, written from the values of the con
 series in ../shared/reference; those tests skip where that folder is not beside the
 checkout.  Nothing here reaches the network.
 """
+import contextlib
 import math
 import os
 import socket
@@ -39,6 +40,21 @@ def fetched_env(no_reference, mirror, monkeypatch):
     """The isolated lookup of ``no_reference`` with the mirror as the sources' host."""
     monkeypatch.setenv("SPHBC_REFERENCE_MIRROR", mirror.base)
     return no_reference
+
+
+@contextlib.contextmanager
+def altered(mirror, key, old, new):
+    """The mirror serves the file at ``key`` with ``old`` replaced by ``new`` meanwhile."""
+    original = mirror.files[key]
+    mirror.files[key] = original.replace(old, new)
+    try:
+        yield
+    finally:
+        mirror.files[key] = original
+
+
+BUCHNER_P1_KEY = "/" + "/".join((sources.TRIXI, sources.TRIXI_PIN,
+                                 sources.TRIXI_DIR + "exp_pressure_sensor_P1.csv"))
 
 
 def _fetch(capsys, *names):
@@ -193,14 +209,8 @@ def test_after_fetch_the_buchner_metrics_read_numbers_without_the_checkout(
 
 
 def test_a_tampered_file_is_refused(fetched_env, mirror, capsys):
-    key = "/" + "/".join((sources.TRIXI, sources.TRIXI_PIN,
-                          sources.TRIXI_DIR + "exp_pressure_sensor_P1.csv"))
-    original = mirror.files[key]
-    mirror.files[key] = original.replace(b"0.66239", b"0.66240")
-    try:
+    with altered(mirror, BUCHNER_P1_KEY, b"0.66239", b"0.66240"):
         rc, out, err = _fetch(capsys, "buchner2002_P1")
-    finally:
-        mirror.files[key] = original
     assert rc == 2
     assert len(err.strip().splitlines()) == 1 and "do not match the pinned sha256" in err
     assert list(fetched_env.iterdir()) == []  # no file, no leftover download
@@ -208,12 +218,8 @@ def test_a_tampered_file_is_refused(fetched_env, mirror, capsys):
 
 def test_a_file_in_another_layout_is_refused(fetched_env, mirror, capsys):
     key = "/" + "/".join((sources.PYSPH, sources.PYSPH_PIN, sources.PYSPH_DATA))
-    original = mirror.files[key]
-    mirror.files[key] = original.replace(b"mm_data_1 =", b"mm_data_one =")
-    try:
+    with altered(mirror, key, b"mm_data_1 =", b"mm_data_one ="):
         rc, out, err = _fetch(capsys, "martin_moyce1952_surge_a1p125in")
-    finally:
-        mirror.files[key] = original
     assert rc == 2 and "no assignment to mm_data_1" in err and "refused" in err
     assert list(fetched_env.iterdir()) == []
 
@@ -332,14 +338,8 @@ def test_the_pin_check_script(fetched_env, mirror, study_script, capsys, monkeyp
     assert pins.main(["buchner2002_P1", "ghia1982_cavity_v_horizontal_centreline.csv"]) == 0
     out = capsys.readouterr().out
     assert out.count("pin holds") == 2
-    key = "/" + "/".join((sources.TRIXI, sources.TRIXI_PIN,
-                          sources.TRIXI_DIR + "exp_pressure_sensor_P1.csv"))
-    original = mirror.files[key]
-    mirror.files[key] = original.replace(b"0.66239", b"0.66240")
-    try:
+    with altered(mirror, BUCHNER_P1_KEY, b"0.66239", b"0.66240"):
         assert pins.main(["buchner2002_P1"]) == 1
-    finally:
-        mirror.files[key] = original
     assert "MISMATCH" in capsys.readouterr().out
     series = sources.BY_NAME["buchner2002_P2.csv"]
     monkeypatch.setitem(sources.BY_NAME, series.name, replace(series, sha256=None))

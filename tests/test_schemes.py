@@ -373,24 +373,24 @@ FINDINGS = {
         r"^max speed (\S+) sqrt\(gH\)", (0.180 - 0.06, 0.180 + 0.06)),  # -+ a third
     ("onset", "monaghan"): Finding(
         "measured t* = 2.774 at H/dx = 20: P1's pressure rises after the front reaches the "
-        "wall (studies/RESULTS.md, Findings)", ONSET, onset_band(2.774)),
+        "wall (studies/dambreak/)", ONSET, onset_band(2.774)),
     ("onset", "adami"): Finding(
         "measured t* = 2.786 at H/dx = 20 (2.721 at 40, 2.693 at 80; 2.940 / 2.806 / 3.021 "
         "with pressure_offset 0): the no-slip wall's viscous term brakes the thin surge tip "
         "along the floor; free slip (no wall viscosity, TrixiParticles' setting) reaches P1 "
-        "at 2.523 at H/dx 40 (studies/RESULTS.md); the band excludes 2.940, so reverting the "
+        "at 2.523 at H/dx 40 (studies/options/); the band excludes 2.940, so reverting the "
         "offset fails", ONSET, onset_band(2.786)),
     ("stays", "mdbc"): Finding(
         "measured: 1 particle behind a wall at t = 0.9 s (H/dx = 20; 1 at H/dx 40, in a thin "
         "film creeping 0.15 dx through the right wall at 0.14 m/s and back out; "
-        "studies/RESULTS.md): the wall's density extrapolated from a sparse film barely "
+        "studies/dambreak/): the wall's density extrapolated from a sparse film barely "
         "rises, and nothing else stops a particle at p <= 0",
         # a count: 0 passes (the strict xfail flags it), one particle more is allowed
         r"^(\d+) particles outside the tank", (1, 2)),
     ("onset", "liu-shao"): Finding(
         "measured t* = 2.758 at H/dx = 20 (2.705 at 40): the front reaches the wall on time "
         "but the impact pressure stays below P1's height at first, as in Lobovsky et al.'s "
-        "(2014) experiment at the same scaled height (onset 2.754; studies/RESULTS.md)",
+        "(2014) experiment at the same scaled height (onset 2.754; studies/sensors/)",
         ONSET, onset_band(2.758)),
 }
 

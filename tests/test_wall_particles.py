@@ -46,7 +46,7 @@ def test_images_mirror_across_the_wall_line():
 def test_first_row_kernel_gradient_sum_vanishes():
     """Lattice consistency: for a fluid particle of the first row above the floor (mid
     tank), sum_j V_j grad W over the fluid lattice and the wall particles is 0 (it would be
-    -0.19/dx with an extra row on the wall line, liu-shao's docstring)."""
+    -0.19/dx with an extra row on the wall line, docs/schemes/liu-shao.md)."""
     sim, _ = api.prepare(case="hydrostatic", scheme="adami", resolution=10)
     f = sim.fluid
     lat = wall_lattice(sim.walls, sim.dx, sim.support)

@@ -13,7 +13,7 @@ from ..reference import (ABSENT, REFERENCE_ENV, read_reference, reference_absent
                         reference_path, required_reference)
 from ..reference import PACKAGE_DIR as REFERENCE_DIR  # noqa: F401
 
-# TrixiParticles' own WCSPH result at P1's height (0.160 m), by H/dx (studies/RESULTS.md)
+# TrixiParticles' own WCSPH result at P1's height (0.160 m), by H/dx (studies/sampling/)
 TRIXIPARTICLES_P1 = {n: f"trixiparticles_WCSPH_H{n}_S4.csv" for n in (40, 80)}
 
 

@@ -25,7 +25,7 @@ from . import metrics as M
 PSTAR_RANGE = (-1.0, 2.5)  # probe axes are clipped here so that one-sample spikes keep the curves readable
 REFS = {"P1": ("buchner2002_P1.csv", "marrone2011_deltaSPH_P1.csv"),
         "P2": ("buchner2002_P2.csv", "marrone2011_deltaSPH_P2.csv")}
-# a second experiment at P1's height, Froude-scaled (studies/RESULTS.md)
+# a second experiment at P1's height, Froude-scaled (studies/sensors/)
 SECOND_EXPERIMENT = {"P1": ("lobovsky2014_H300_sensor4.csv", "Lobovsky et al. 2014 (exp.)")}
 
 

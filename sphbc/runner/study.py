@@ -240,7 +240,7 @@ def _p1_metrics(ds, var, prefix):
     """Onset, first maximum (Buchner's case) and RMS over t* [2, 5.6] of P1 in ``var``
     against Buchner (2002), against Lobovsky et al. (2014)'s sensor 4, the same height
     Froude-scaled (``rms_lobovsky``), and against TrixiParticles' WCSPH at 0.160 m at the same
-    H/dx, 40 or 80 (``rms_trixiparticles``, a code-to-code check; studies/RESULTS.md)."""
+    H/dx, 40 or 80 (``rms_trixiparticles``, a code-to-code check; studies/dambreak/)."""
     t, p1 = M.probe_series(ds, "P1", var=var)
     row = {prefix + "onset_tstar": M.impact_onset(t, p1)}
     if ds.attrs["case"] == "dambreak":  # Buchner's windows
