@@ -13,6 +13,7 @@ and a dam-break run of each of the seven schemes (H/dx 20, to 0.8 s).  --quick s
 every run to 0.1 s.  Exit status 0 when every variable of every file is identical.
 """
 import argparse
+import contextlib
 import os
 import subprocess
 import sys
@@ -40,7 +41,10 @@ def runs(quick):
                                      "20"] + (t or ["--t-end", "0.8"])
 
 
-def run_commit(commit, out, quick):
+@contextlib.contextmanager
+def checkout(commit, numba_cache):
+    """(folder, environment) of a git worktree of ``commit`` whose own sphbc and built-in
+    plugins come first on the path (one numba thread, only the built-in schemes)."""
     tree = Path(tempfile.mkdtemp(prefix="sphbc-tree-"))
     subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), commit],
                    check=True, capture_output=True)
@@ -49,23 +53,29 @@ def run_commit(commit, out, quick):
     links = Path(tempfile.mkdtemp(prefix="sphbc-path-"))
     (links / "sphbc_plugins").symlink_to(tree / "plugins")
     env = {**os.environ, "PYTHONPATH": f"{links}:{tree}",
-           "NUMBA_NUM_THREADS": "1", "NUMBA_CACHE_DIR": str(out / "numba-cache"),
+           "NUMBA_NUM_THREADS": "1", "NUMBA_CACHE_DIR": str(numba_cache),
            "SPHBC_BUILTIN_ONLY": "1"}
     try:
+        yield tree, env
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
+                       capture_output=True)
+
+
+CLI = "import sys; sys.argv[0] = 'sphbc'; from sphbc.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def run_commit(commit, out, quick):
+    with checkout(commit, out / "numba-cache") as (tree, env):
         for name, argv in runs(quick):
             target = out / name
             args = argv + (["--out", str(target)] if argv[0] == "compare"
                            else ["--out", str(target) + ".nc"])
-            code = ("import sys; sys.argv[0] = 'sphbc'; from sphbc.cli import main; "
-                    "sys.exit(main(sys.argv[1:]))")
-            done = subprocess.run([sys.executable, "-c", code, *args], cwd=tree, env=env,
+            done = subprocess.run([sys.executable, "-c", CLI, *args], cwd=tree, env=env,
                                   capture_output=True, text=True)
             print(f"{commit[:10]} {name}: exit {done.returncode}", flush=True)
             if done.returncode != 0:
                 print(done.stderr[-2000:])
-    finally:
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
-                       capture_output=True)
 
 
 def netcdf_files(folder):
