@@ -28,11 +28,14 @@ def main(argv=None):
     parser.add_argument("old")
     parser.add_argument("new")
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--numba-threads", type=int, default=1,
+                        help="threads numba starts (bench's --threads at most this)")
     args = parser.parse_args(own)
     cache = Path(tempfile.mkdtemp(prefix="sphbc-bench-"))
     times = {args.old: [], args.new: []}
     with ExitStack() as stack:
-        trees = {c: stack.enter_context(checkout(c, cache / c)) for c in times}
+        trees = {c: stack.enter_context(checkout(c, cache / c, args.numba_threads))
+                 for c in times}
         for r in range(args.rounds + 1):  # round 0 warms the numba caches, not counted
             for commit, (tree, env) in trees.items():
                 done = subprocess.run([sys.executable, "-c", CLI, "bench", *bench, "--json"],

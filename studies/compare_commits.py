@@ -42,9 +42,9 @@ def runs(quick):
 
 
 @contextlib.contextmanager
-def checkout(commit, numba_cache):
+def checkout(commit, numba_cache, threads=1):
     """(folder, environment) of a git worktree of ``commit`` whose own sphbc and built-in
-    plugins come first on the path (one numba thread, only the built-in schemes)."""
+    plugins come first on the path (``threads`` numba threads, only the built-in schemes)."""
     tree = Path(tempfile.mkdtemp(prefix="sphbc-tree-"))
     subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), commit],
                    check=True, capture_output=True)
@@ -53,7 +53,7 @@ def checkout(commit, numba_cache):
     links = Path(tempfile.mkdtemp(prefix="sphbc-path-"))
     (links / "sphbc_plugins").symlink_to(tree / "plugins")
     env = {**os.environ, "PYTHONPATH": f"{links}:{tree}",
-           "NUMBA_NUM_THREADS": "1", "NUMBA_CACHE_DIR": str(numba_cache),
+           "NUMBA_NUM_THREADS": str(threads), "NUMBA_CACHE_DIR": str(numba_cache),
            "SPHBC_BUILTIN_ONLY": "1"}
     try:
         yield tree, env
