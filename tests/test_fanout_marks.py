@@ -78,3 +78,13 @@ def test_an_unreachable_scheduler_is_a_one_line_error(tmp_path, capsys, monkeypa
     assert rc == 2 and len(err) == 1, err
     assert err[0].startswith("sphbc: error: --scheduler ") and "cannot connect" in err[0]
     assert not list(tmp_path.rglob("*.nc"))
+
+
+def test_a_cluster_fan_out_leaves_no_marks(tmp_path):
+    """The marks are the cluster's business while it runs: fan_out removes every one it made
+    (the runs' files stay)."""
+    configs = [dict(CONFIG, out=str(tmp_path / f"r{k}.nc")) for k in range(2)]
+    outcomes = fan_out(configs, ["r0", "r1"], workers=1, progress=False)
+    assert [o.path for o in outcomes] == [c["out"] for c in configs]
+    assert all(os.path.exists(c["out"]) for c in configs)
+    assert not list(tmp_path.glob("*.done"))

@@ -224,11 +224,16 @@ def test_a_file_in_another_layout_is_refused(fetched_env, mirror, capsys):
     assert list(fetched_env.iterdir()) == []
 
 
-def test_a_present_file_that_does_not_verify_is_fetched_again(fetched_env, capsys):
+def test_a_present_file_that_does_not_verify_is_fetched_again(fetched_env, mirror, capsys):
+    """A file of the right columns but other values is downloaded again and replaced."""
     target = fetched_env / "buchner2002_P2.csv"
     target.write_text("t_nd,p_nd\n0,0\n")
-    assert _fetch(capsys, "buchner2002_P2")[0] == 0
-    assert fetch.verified(target, sources.BY_NAME["buchner2002_P2.csv"])
+    hits = sum(mirror.hits.values())
+    rc, out, err = _fetch(capsys, "buchner2002_P2")
+    assert rc == 0 and "fetched from" in out and sum(mirror.hits.values()) == hits + 1
+    got, want = reference.read_reference(target), reference.read_reference(
+        SHARED / "buchner2002_P2.csv")
+    assert all(np.array_equal(got[c], want[c]) for c in want)
 
 
 # ------------------------------------------------------------------ bad input, faults

@@ -142,6 +142,12 @@ def test_kill_9_leaves_the_flushed_snapshots_and_resume_is_bit_for_bit(tmp_path,
         m = ds.sizes["probe_time"]
         np.testing.assert_array_equal(ds["probe_p"].values, ref["probe_p"].values[:m])
         assert list(ds["probe"].values) == list(ref["probe"].values)
+        t_last = float(ds["time"].values[-1])
+    # the counter is the steps the run took to its last flushed snapshot (the same run made
+    # here to that time takes as many)
+    from sphbc import api
+    upto, _ = api.prepare("dambreak", None, 10)
+    assert upto.run(t_last, 0.01) == "completed" and upto.step_count == flushed_steps
     done = subprocess.run(sphbc("--t-end", T_END, "--out", str(out), "--resume"),
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr

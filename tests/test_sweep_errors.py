@@ -1,6 +1,6 @@
 """Sweep files that cannot run stop before any run with one line and exit status 2
 (docs/sweeps.md); a point whose value is out of range is a ``refused`` row while the others
-run; two points that would write the same file are a finding (strict xfail)."""
+run; two points that would write the same file are refused before any run."""
 import csv
 import textwrap
 
@@ -31,6 +31,8 @@ def sweep(tmp_path, capsys, text):
     (HEAD + '[grid]\nalpha = 0.02\n', "grid.alpha must be a non-empty list"),
     (HEAD + 'settings = 3\n[grid]\nscheme = ["mirror"]\n', "[settings] must be a table"),
     ('case = 3\n[grid]\nscheme = ["mirror"]\n', "case = a built-in case name"),
+    (HEAD + 'resolutions = [8]\n[grid]\nscheme = ["mirror"]\n', "unknown key 'resolutions'"),
+    (HEAD + '[grid\nscheme = ["mirror"]\n', "not valid TOML"),
 ])
 def test_bad_sweep_files_stop_before_any_run(tmp_path, capsys, text, field):
     rc, err, out = sweep(tmp_path, capsys, text)
