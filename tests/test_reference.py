@@ -353,3 +353,24 @@ def test_the_pin_check_script(fetched_env, mirror, study_script, capsys, monkeyp
     assert f"not pinned; 47 rows, sha256 {series.sha256}" in capsys.readouterr().out
     assert pins.main(["spheric_test10_lateral_water_1x"]) == 1  # not on the mirror
     assert "FAILED: could not download" in capsys.readouterr().out
+
+
+@needs_shared
+def test_series_found_beside_the_checkout_are_not_downloaded(tmp_path, monkeypatch, capsys):
+    """In a checkout with ../shared/reference beside it, `sphbc reference fetch` (README's
+    first command) finds every pinned series there, verified, and downloads nothing (the
+    sources' host here is a port nobody listens on)."""
+    from sphbc import reference as ref
+    monkeypatch.setenv("SPHBC_REFERENCE_DIR", str(tmp_path / "target"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.delenv("SPHBC_REFERENCE_NO_CHECKOUT", raising=False)
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    monkeypatch.setenv("SPHBC_REFERENCE_MIRROR", f"http://127.0.0.1:{port}")
+    if ref.checkout_dir() is None:
+        pytest.skip("this package does not run from a checkout with ../shared beside it")
+    rc, out, err = _fetch(capsys)
+    assert rc == 0, err
+    assert out.count("present, values verified -> " + str(ref.checkout_dir())) == len(PINNED)
+    assert not any((tmp_path / "target").iterdir())

@@ -3,8 +3,9 @@ convert it to the project's CSV layout, check its values against the pin, write 
 
 Downloads go through pooch (retries, a progress bar on a terminal, a temporary file that
 only becomes the download once complete) into a temporary folder inside the target, so
-that an interrupted or refused fetch leaves no file behind.  A series already present in
-the target whose values match its pin is not downloaded again.  ``SPHBC_REFERENCE_MIRROR``
+that an interrupted or refused fetch leaves no file behind.  A series the lookup already
+finds (the target, the cache, ../shared beside a checkout: :mod:`sphbc.reference`) whose
+values match its pin is not downloaded again.  ``SPHBC_REFERENCE_MIRROR``
 replaces the host part of every source URL (a mirror of the repositories' raw files, laid
 out as ``BASE/owner/name/commit/path``).
 """
@@ -112,10 +113,12 @@ def header(series, url):
 
 
 def fetch_one(series, target, base=None, timeout=30.0, retries=2):
-    """Fetch one series into ``target``; returns "present" or "fetched"."""
+    """Fetch one series into ``target``; returns ("present", where the lookup found it)
+    or ("fetched", the file written)."""
     out = target / series.name
-    if out.is_file() and verified(out, series):
-        return "present"
+    found = reference_path(series.name)
+    if found is not None and verified(found, series):
+        return "present", found
     url = series.url(base or os.environ.get(MIRROR_ENV) or RAW_BASE)
     with tempfile.TemporaryDirectory(dir=target, prefix=".sphbc-fetch-") as tmp:
         text = download(url, tmp, timeout=timeout, retries=retries)
@@ -135,7 +138,7 @@ def fetch_one(series, target, base=None, timeout=30.0, retries=2):
             fh.write(",".join(columns) + "\n")
             fh.writelines(",".join(r) + "\n" for r in rows)
         os.replace(staged, out)
-    return "fetched"
+    return "fetched", out
 
 
 def fetch(names=(), target=None, base=None, timeout=30.0, retries=2, say=print):
@@ -147,10 +150,10 @@ def fetch(names=(), target=None, base=None, timeout=30.0, retries=2, say=print):
     _writable(target)
     done = {}
     for series in chosen:
-        done[series.name] = fetch_one(series, target, base, timeout, retries)
+        done[series.name], where = fetch_one(series, target, base, timeout, retries)
         verb = ("present, values verified" if done[series.name] == "present"
                 else f"fetched from {series.repo} @ {series.commit[:10]}")
-        say(f"{series.name}: {verb} -> {target / series.name}")
+        say(f"{series.name}: {verb} -> {where}")
     return done
 
 
