@@ -199,8 +199,11 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
     threads = 1 if threads is None else threads
     cores = local_cores()
     cluster = None
-    # a run that kills its worker is reported, not retried on the next worker
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), _worker_environ():
+    # a run that kills its worker is reported, not retried on the next worker; a worker
+    # holds only the run it is running (dask's default saturation queues a second one on a
+    # one-thread worker, which then dies with the first)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0,
+                          "distributed.scheduler.worker-saturation": 1.0}), _worker_environ():
         try:
             if scheduler is None:
                 cluster = local_cluster(workers)
