@@ -71,9 +71,12 @@ def test_row_profile_averages_each_row(ys):
     u = 3.0 * y + 1.0
     centres, means, counts = exact.row_profile(y, u, dx)
     assert counts.sum() == y.size
+    assert np.all(np.diff(centres) > 0)
     for c, m, n in zip(centres, means, counts):
-        inside = (y >= c - dx / 2) & (y < c + dx / 2)
+        k = round((c - dx / 2) / dx)  # the row: k dx <= y < (k + 1) dx, as floor(y / dx)
+        inside = np.floor(y / dx) == k
         assert inside.sum() == n and m == pytest.approx(u[inside].mean(), rel=1e-12)
+        assert np.all(np.abs(y[inside] - c) <= dx / 2 * (1 + 1e-9))
 
 
 def test_profile_errors_are_relative_to_the_peak():

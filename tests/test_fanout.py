@@ -216,7 +216,7 @@ def test_the_last_run_takes_up_the_cores_the_others_left(tmp_path):
     cores = min(local_cores(), numba.config.NUMBA_NUM_THREADS)
     base = {"case": "dambreak", "scheme": "mirror", "resolution": 10, "dt_out": 0.05}
     configs = [dict(base, t_end=0.05, out=str(tmp_path / "short.nc")),
-               dict(base, t_end=1.0, out=str(tmp_path / "long.nc"))]
+               dict(base, t_end=2.5, out=str(tmp_path / "long.nc"))]
     outcomes = fan_out(configs, ["short", "long"], workers=2, progress=False)
     assert [o.path for o in outcomes] == [c["out"] for c in configs]
     api.execute(dict(configs[1], threads=1, out=str(tmp_path / "serial.nc")))

@@ -126,17 +126,14 @@ def local_cores():
 
 
 def _offer_cores(client, futures, cores, tokens):
-    """Once fewer runs are left than ``cores``, offer each of them (on the workers that
-    hold them; ``tokens``: the runs' tokens by future key) cores // runs-left numba
-    threads."""
+    """Once fewer runs are left than ``cores``, offer each of them cores // runs-left numba
+    threads.  The offer goes to every worker, keyed by the run's token (``tokens``, by
+    future key): a run still waiting for a worker finds it wherever it starts."""
     left = {f.key for f in futures if not f.done()}
     if not left or cores // len(left) < 2:
         return
-    busy = [w for w, keys in client.processing().items() if left & set(keys)]
     try:
-        if busy:
-            client.run(_accept_offer, {tokens[k]: cores // len(left) for k in left},
-                       workers=busy)
+        client.run(_accept_offer, {tokens[k]: cores // len(left) for k in left})
     except Exception:  # a worker gone meanwhile: the offer is only an offer
         pass
 
