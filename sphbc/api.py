@@ -1,6 +1,7 @@
 """The Python API for notebooks and scripts: ``sphbc.run`` and ``sphbc.compare`` return data.
 
-Same names and checks as the CLI (``--set`` is ``settings``, ``--probe`` is ``probes``);
+Same names and checks as the CLI (``--set`` is ``settings``, ``--probe`` is ``probes``,
+``--probe-line`` is ``probe_lines``);
 bad input raises a :class:`sphbc.SphbcError` subclass with the CLI's one-line message.
 
 Before the subpackages this module held the internal run machinery, which is now
@@ -84,20 +85,23 @@ def _threads(threads):
     return int(threads)
 
 
-def _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads):
+def _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads,
+            probe_lines=None):
+    from .cases.probelines import check_lines
     if scheme is not None and not isinstance(scheme, str):
         raise ConfigError(f"scheme = {scheme!r}: must be a scheme name (sphbc schemes)")
     return {"case": _case(case), "scheme": scheme, "resolution": resolution,
             "t_end": _number("t_end", t_end), "dt_out": _number("dt_out", dt_out, False),
-            "probes": _probes(probes), "settings": _settings(settings),
-            "threads": _threads(threads)}
+            "probes": _probes(probes), "probe_lines": check_lines(probe_lines),
+            "settings": _settings(settings), "threads": _threads(threads)}
 
 
 def run(case, scheme=None, resolution=None, t_end=None, dt_out=0.01, probes=None,
-        settings=None, threads=None, out=None, progress=True):
+        settings=None, threads=None, out=None, progress=True, probe_lines=None):
     """Run one case with one scheme; return the run as an ``xarray.Dataset``.
 
-    Arguments as ``sphbc run`` (None: the case's or the default); ``out`` the netCDF path,
+    Arguments as ``sphbc run`` (None: the case's or the default; ``probe_lines``
+    {name: (x0, y0, x1, y1, n)} is ``--probe-line``); ``out`` the netCDF path,
     None for a temporary file that backs the dataset until the interpreter exits;
     ``progress`` a tqdm.auto bar in simulated time (a widget in Jupyter).
     """
@@ -105,7 +109,8 @@ def run(case, scheme=None, resolution=None, t_end=None, dt_out=0.01, probes=None
     import xarray as xr
     from .runner.execute import execute
     from .runner.progress import Progress
-    config = _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads)
+    config = _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads,
+                     probe_lines)
     config["out"] = os.fspath(out) if out is not None else str(_temp_dir() / "run.nc")
     bar = Progress(enabled=True) if progress else None
     config["progress"] = bar
@@ -121,7 +126,7 @@ def run(case, scheme=None, resolution=None, t_end=None, dt_out=0.01, probes=None
 
 def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes=None,
             settings=None, threads=None, workers=None, out=None, progress=True, scheduler=None,
-            ensemble=1, perturb=None, seed=0):
+            ensemble=1, perturb=None, seed=0, probe_lines=None):
     """Run several schemes on one case; return ``(study, metrics)``.
 
     ``study`` is the combined ``xarray.Dataset`` (a ``scheme`` dimension), ``metrics`` a
@@ -141,7 +146,8 @@ def compare(case, schemes=None, resolution=None, t_end=None, dt_out=0.01, probes
     from .contract.registry import check_scheme_names, load_schemes
     from .runner.fanout import check_target
     from .runner.study import compare as study_compare
-    config = _config(case, None, resolution, t_end, dt_out, probes, settings, threads)
+    config = _config(case, None, resolution, t_end, dt_out, probes, settings, threads,
+                     probe_lines)
     if schemes is None:
         schemes = sorted(load_schemes())
     elif isinstance(schemes, str):

@@ -42,6 +42,18 @@ def _probe(text):
     return name, (x, y)
 
 
+def _probe_lines(texts):
+    """The --probe-line options as {name: (x0, y0, x1, y1, n)}; a name given twice refused."""
+    from .cases.probelines import parse_option
+    lines = {}
+    for text in texts:
+        name, spec = parse_option(text)
+        if name in lines:
+            raise SphbcError(f"--probe-line {name}: given twice; each line needs its own name")
+        lines[name] = spec
+    return lines
+
+
 def cmd_schemes(args):
     from .contract.registry import load_schemes
     schemes = load_schemes()
@@ -60,11 +72,12 @@ def cmd_run(args):
     settings = dict(_key_value(s, "--set") for s in args.set)
     settings = {k: parse_value(v) for k, v in settings.items()}
     probes = dict(_probe(p) for p in args.probe)
+    probe_lines = _probe_lines(args.probe_line)
     progress = Progress()
     config = {"case": args.case, "scheme": args.scheme, "resolution": args.resolution,
               "t_end": args.t_end, "dt_out": args.dt_out, "out": args.out,
-              "settings": settings, "probes": probes, "threads": args.threads,
-              "progress": progress, "resume": args.resume}
+              "settings": settings, "probes": probes, "probe_lines": probe_lines,
+              "threads": args.threads, "progress": progress, "resume": args.resume}
     try:
         sim, path = execute(config)
     finally:
@@ -87,6 +100,7 @@ def cmd_compare(args):
     from .runner.study import compare
     settings = {k: parse_value(v) for k, v in (_key_value(s, "--set") for s in args.set)}
     probes = dict(_probe(p) for p in args.probe)
+    probe_lines = _probe_lines(args.probe_line)
     schemes = (check_scheme_names(args.schemes.split(","), "--schemes") if args.schemes
                else sorted(load_schemes()))
     out = args.out or f"compare-{case_label(args.case)}"
@@ -97,7 +111,8 @@ def cmd_compare(args):
                              scheduler=args.scheduler, ensemble=args.ensemble,
                              perturb=args.perturb, seed=args.seed,
                              resolution=args.resolution, t_end=args.t_end, dt_out=args.dt_out,
-                             settings=settings, probes=probes, threads=args.threads,
+                             settings=settings, probes=probes, probe_lines=probe_lines,
+                             threads=args.threads,
                              resume=args.resume)
     except StudyInterrupted as stop:
         print(f"sphbc: study interrupted during {stop.scheme}; its file and the runs that "
@@ -158,6 +173,9 @@ def cmd_export(args):
 
 CASE_HELP = "case name (" + ", ".join(CASES) + ") or a .toml case file"
 RESOLUTION_HELP = "H/dx (default: the case file's, else 40)"
+LINE_METAVAR = "NAME=X0,Y0,X1,Y1,N"
+LINE_HELP = ("N probes evenly spaced from (X0, Y0) to (X1, Y1) [m], ends included, named "
+             "NAME[0]..NAME[N-1] (repeatable)")
 
 
 def fan_out_arguments(parser):
@@ -193,7 +211,9 @@ def build_parser():
     run.add_argument("--dt-out", type=float, default=0.01, help="snapshot interval [s]")
     run.add_argument("--out", default=None, help="output file (default <case>-<scheme>.nc)")
     run.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y",
-                     help="extra pressure probe at (X, Y) [m] (repeatable)")
+                     help="extra probe at (X, Y) [m]: pressure and velocity (repeatable)")
+    run.add_argument("--probe-line", action="append", default=[], metavar=LINE_METAVAR,
+                     help=LINE_HELP)
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="case/numerics parameter, or scheme.KEY=VALUE (repeatable)")
     run.add_argument("--threads", type=int, default=None, help="numba threads")
@@ -208,6 +228,8 @@ def build_parser():
     cmp_.add_argument("--dt-out", type=float, default=0.01, help="snapshot interval [s]")
     cmp_.add_argument("--out", default=None, help="output folder (default compare-<case>)")
     cmp_.add_argument("--probe", action="append", default=[], metavar="NAME=X,Y")
+    cmp_.add_argument("--probe-line", action="append", default=[], metavar=LINE_METAVAR,
+                      help=LINE_HELP)
     cmp_.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     cmp_.add_argument("--resume", action="store_true",
                       help="keep the runs in --out that finished with the same configuration, "

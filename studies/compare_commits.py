@@ -6,6 +6,11 @@ record when, how fast or from which sources a file was written are left out.
 
     python studies/compare_commits.py OLD NEW            # the full set
     python studies/compare_commits.py OLD NEW --quick    # short runs only
+    python studies/compare_commits.py OLD NEW --new-variables probe_u,probe_v
+
+``--new-variables A,B`` names variables NEW adds on purpose: each may be in NEW's files and
+not in OLD's (only there; one OLD has, or NEW lacks, is still a difference), and every
+variable both have is compared to the bit as before.
 
 The full set: the main job (`sphbc compare dambreak --schemes monaghan,liu-shao,mirror`,
 H/dx 40, to 1.8 s), the hydrostatic and obstacle cases with all seven schemes (H/dx 20),
@@ -83,12 +88,16 @@ def netcdf_files(folder):
                   if "numba-cache" not in p.parts)
 
 
-def same(a, b):
-    """[differences] between two netCDF files (variables and dimensions only)."""
+def same(a, b, new_variables=()):
+    """[differences] between two netCDF files (variables, dimensions and the attributes
+    that are not VOLATILE); ``new_variables`` may be in ``b`` alone (added on purpose by
+    the new commit) and are not compared."""
     diffs = []
+    new = set(new_variables)
     with xr.open_dataset(a, decode_times=False) as x, xr.open_dataset(b, decode_times=False) as y:
-        if set(x.variables) != set(y.variables):
-            return [f"variables differ: {sorted(set(x.variables) ^ set(y.variables))}"]
+        xv, yv = set(x.variables), set(y.variables) - (new - set(x.variables))
+        if xv != yv:
+            return [f"variables differ: {sorted(xv ^ yv)}"]
         for v in x.variables:
             if any(s in v for s in VOLATILE):  # study.nc keeps each run's wall time
                 continue
@@ -114,7 +123,11 @@ def main(argv=None):
     parser.add_argument("new")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", default=None, help="folder (default: a temporary one)")
+    parser.add_argument("--new-variables", default="", metavar="A,B",
+                        help="variables NEW adds on purpose: allowed in NEW's files only; "
+                        "the variables both have are compared to the bit")
     args = parser.parse_args(argv)
+    new_variables = [v.strip() for v in args.new_variables.split(",") if v.strip()]
     out = Path(args.out or tempfile.mkdtemp(prefix="sphbc-identity-"))
     old, new = out / "old", out / "new"
     for commit, folder in ((args.old, old), (args.new, new)):
@@ -125,7 +138,7 @@ def main(argv=None):
         print("files differ:", sorted(set(a_files) ^ set(b_files)))
     for rel in a_files:
         if rel in b_files:
-            diffs = same(old / rel, new / rel)
+            diffs = same(old / rel, new / rel, new_variables)
             print(f"{rel}: " + ("identical" if not diffs else "; ".join(diffs[:5])))
             ok &= not diffs
     print(f"{len(a_files)} files: " + ("all identical" if ok else "DIFFERENT"))

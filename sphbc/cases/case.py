@@ -34,6 +34,9 @@ class Case:
     numerics: dict = field(default_factory=dict)
     scheme: str | None = None
     scheme_params: dict = field(default_factory=dict)
+    # probe lines {name: (x0, y0, x1, y1, n)}: a case file's, and in a prepared run also
+    # those the run adds (sphbc.cases.probelines; the run file's probe_lines attribute)
+    probe_lines: dict = field(default_factory=dict)
 
     def initial_fluid(self, dx, rho0, c0, g, gamma=GAMMA):
         xs, ys, tops = [], [], []

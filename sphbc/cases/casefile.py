@@ -37,6 +37,7 @@ TABLES = {
     "water": "[[water]] blocks x0, y0, x1, y1",
     "obstacle": "[[obstacle]] x0, y0, x1, y1 or points, closed",
     "probes": "NAME = [x, y]",
+    "probe_lines": "NAME = [x0, y0, x1, y1, n]",
     "numerics": "resolution and the numerics",
     "scheme": "name and the scheme's parameters",
 }
@@ -352,6 +353,10 @@ def parse_case(text, path="<case>"):
                         f"0 <= y <= {tank_height:g}")
         probes[probe] = (px, py)
 
+    # [probe_lines]
+    probe_lines = _probe_lines(r, r.table(data, ("probe_lines",), required=False), probes,
+                               L, tank_height)
+
     # [numerics]
     numerics_table = r.table(data, ("numerics",), required=False)
     r.keys(numerics_table, ("numerics",), ("resolution", *NUMERICS))
@@ -382,11 +387,36 @@ def parse_case(text, path="<case>"):
     params = {"tank": {"length": L, "height": tank_height}, "water": [list(b) for b in blocks],
               "obstacles": [o.tolist() for o in solids], "probes": probes, "H": H,
               "t_end": t_end, "description": description}
+    if probe_lines:  # only then: the case_params of a file without lines stay as they were
+        params["probe_lines"] = {k: list(v) for k, v in probe_lines.items()}
     return Case(name, params, H, L, tank_height, walls, blocks, probes, t_end=t_end,
                 damping_time=damping_tstar * tref, damping_rate=damping_rate_star / tref,
                 obstacles=solids, case_file=str(Path(path).resolve()) if path != "<case>"
                 else "", case_toml=text, resolution=resolution, numerics=numerics,
-                scheme=scheme, scheme_params=scheme_params)
+                scheme=scheme, scheme_params=scheme_params, probe_lines=probe_lines)
+
+
+def _probe_lines(r, table, probes, L, tank_height):
+    """[probe_lines] NAME = [x0, y0, x1, y1, n]: the checks of
+    :mod:`sphbc.cases.probelines` (ends inside the tank, n >= 2, no name of a probe), each
+    failure one line naming the file, line and key."""
+    from .probelines import check_line, expand
+    lines = {}
+    for name, value in table.items():
+        path = ("probe_lines", name)
+        if "[" in name or "]" in name:
+            raise r.error(path, f"probe_lines: name {name!r}: must be without [ ]")
+        if not isinstance(value, list) or len(value) != 5:
+            raise r.bad(path, value, "[x0, y0, x1, y1, n]: four finite numbers [m] inside "
+                        f"the tank (0 <= x <= {L:g}, 0 <= y <= {tank_height:g}) and an "
+                        "integer n >= 2")
+        try:
+            spec = check_line(_fmt(path), value)
+            expand({name: spec}, probes, L, tank_height)
+        except ConfigError as exc:
+            raise r.error(path, str(exc)) from None
+        lines[name] = spec
+    return lines
 
 
 def _rectangle(r, table, path, L, tank_height, floor_low):

@@ -12,8 +12,11 @@ from .recorder import json_attr
 
 def case_attrs(case):
     """Attributes that describe the case beyond its name: the obstacles' solid outlines
-    (read by :func:`sphbc.metrics.outside_count`) and a case file's path and text."""
+    (read by :func:`sphbc.metrics.outside_count`), a case file's path and text, and the
+    probe lines (JSON {name: [x0, y0, x1, y1, n]}, their probes named NAME[k]), when any."""
     attrs = {}
+    if case.probe_lines:
+        attrs["probe_lines"] = json_attr({k: list(v) for k, v in case.probe_lines.items()})
     if case.obstacles:
         attrs["obstacles"] = json.dumps([[list(map(float, p)) for p in o] for o in case.obstacles])
     if case.case_file or case.case_toml:

@@ -9,6 +9,12 @@ from ..geometry.walls import nearest_normals
 from ..core.interpolation import SHEPARD, interpolate
 from ..core.neighbours import CellGrid
 from ..core.numerics import PROBE_METHOD
+
+# the velocity at a probe: the pressure's interpolation (PROBE_METHOD) without the clip
+VELOCITY_METHOD = ("Shepard interpolation of fluid velocity, the weights of probe_p (simulation "
+                   "kernel, smoothing length probe_h_factor h, virtual particles excluded, "
+                   "at the probe point moved probe_offset dx along the nearest wall's inward "
+                   "normal); probe_clip does not apply; 0 m s-1 with no fluid in the support")
 from ..contract.registry import hookimpl
 
 SNAPSHOT_FIELDS = {
@@ -34,10 +40,18 @@ def shepard_pressure(sim, px, py):
     """The core's probe method: Shepard interpolation of fluid pressure at (px, py), with
     the numerics ``probe_h_factor`` (smoothing length / h) and ``probe_clip`` (negative
     pressure taken as 0)."""
-    p = sim.fluid.p
+    return shepard_probe(sim, px, py)[0]
+
+
+def shepard_probe(sim, px, py):
+    """(p, u, v) at (px, py) by the core's probe method (:func:`shepard_pressure`), in one
+    interpolation: the same weights for the velocity, which ``probe_clip`` leaves alone.
+    Each field is its own sum in the same order, so p is the bits of p alone."""
+    f = sim.fluid
+    p = f.p
     if sim.numerics["probe_clip"]:
         p = np.maximum(p, 0.0)
-    return fluid_values_at(sim, px, py, [p], h_factor=sim.numerics["probe_h_factor"])[0]
+    return fluid_values_at(sim, px, py, [p, f.u, f.v], h_factor=sim.numerics["probe_h_factor"])
 
 
 def front_position(sim):
@@ -60,6 +74,7 @@ class Recorder:
         self.py = np.array([probes[k][1] for k in self.probe_names], float)
         self.snap_t, self.snaps = [], []
         self.probe_t, self.probe_p, self.probe_p_scheme, self.front_x = [], [], [], []
+        self.probe_u, self.probe_v = [], []
         self.has_scheme_pressure = None
         self.sink = None
 
@@ -97,7 +112,7 @@ class Recorder:
     def _sample_probes(self, sim):
         grid_time = self.next_k * self.probe_dt
         if self.next_k < self.n_probe and sim.t >= grid_time - 1e-12:
-            p = shepard_pressure(sim, self.sx, self.sy) if len(self.px) else np.zeros(0)
+            p, u, v = shepard_probe(sim, self.sx, self.sy) if len(self.px) else np.zeros((3, 0))
             ps = sim.hook.sphbc_wall_pressure(sim=sim, px=self.px, py=self.py)
             if self.has_scheme_pressure is None:
                 self.has_scheme_pressure = ps is not None
@@ -106,6 +121,8 @@ class Recorder:
             while self.next_k < self.n_probe and sim.t >= self.next_k * self.probe_dt - 1e-12:
                 self.probe_t.append(self.next_k * self.probe_dt)
                 self.probe_p.append(p)
+                self.probe_u.append(u)
+                self.probe_v.append(v)
                 if self.has_scheme_pressure:
                     self.probe_p_scheme.append(np.asarray(ps, float))
                 self.front_x.append(front)
@@ -122,7 +139,9 @@ class Recorder:
                            np.array(self.probe_p, float).reshape(shape),
                            np.array(self.probe_p_scheme, float).reshape(shape)
                            if self.has_scheme_pressure else None,
-                           np.array(self.front_x, float), attrs, fields)
+                           np.array(self.front_x, float), attrs, fields,
+                           probe_u=np.array(self.probe_u, float).reshape(shape),
+                           probe_v=np.array(self.probe_v, float).reshape(shape))
 
 
 def coordinate_attrs():
@@ -140,6 +159,10 @@ def probe_attrs():
     """Attributes of the probe series of a run file."""
     return {"probe_p": {"units": "Pa", "long_name": "wall pressure at probe (core method)",
                         "method": PROBE_METHOD},
+            "probe_u": {"units": "m s-1", "long_name": "horizontal fluid velocity at probe "
+                        "(core method)", "method": VELOCITY_METHOD},
+            "probe_v": {"units": "m s-1", "long_name": "vertical fluid velocity at probe "
+                        "(core method)", "method": VELOCITY_METHOD},
             "probe_p_scheme": {"units": "Pa",
                                "long_name": "wall pressure at probe (scheme's own method)"},
             "front_x": {"units": "m", "long_name": "surge front position (largest x of fluid "
@@ -147,10 +170,12 @@ def probe_attrs():
 
 
 def run_dataset(ids, snap_t, probe_names, px, py, probe_t, probe_p, probe_p_scheme, front_x,
-                attrs, fields):
+                attrs, fields, probe_u=None, probe_v=None):
     """A run's xarray Dataset following the output contract; ``fields`` {name: (time,
     particle) array} of SNAPSHOT_FIELDS, or None to leave them out (sphbc.stream adds them
-    chunk by chunk); ``probe_p_scheme`` None when the scheme has no wall pressure."""
+    chunk by chunk); ``probe_p_scheme`` None when the scheme has no wall pressure;
+    ``probe_u``, ``probe_v`` (probe_time, probe) the fluid velocity at the probes (None:
+    left out, as a file written before they existed)."""
     import xarray as xr  # imported here: it costs a second at start-up
     ca = coordinate_attrs()
     ds = xr.Dataset(coords={
@@ -170,6 +195,9 @@ def run_dataset(ids, snap_t, probe_names, px, py, probe_t, probe_p, probe_p_sche
         ds[name] = (("time", "particle"), fields[name], a)
     pa = probe_attrs()
     ds["probe_p"] = (("probe_time", "probe"), probe_p, pa["probe_p"])
+    for name, values in (("probe_u", probe_u), ("probe_v", probe_v)):
+        if values is not None:
+            ds[name] = (("probe_time", "probe"), values, pa[name])
     if probe_p_scheme is not None:
         ds["probe_p_scheme"] = (("probe_time", "probe"), probe_p_scheme, pa["probe_p_scheme"])
     ds["front_x"] = (("probe_time",), front_x, pa["front_x"])

@@ -228,11 +228,13 @@ class StreamWriter:
         nc = self.nc
         nc["probe_time"][a:b] = np.asarray(rec.probe_t, float)
         shape = (n, len(rec.probe_names))
-        nc["probe_p"][a:b] = np.asarray(rec.probe_p, float).reshape(shape)
+        for k in ("probe_p", "probe_u", "probe_v"):
+            nc[k][a:b] = np.asarray(getattr(rec, k), float).reshape(shape)
         if rec.has_scheme_pressure:
             nc["probe_p_scheme"][a:b] = np.asarray(rec.probe_p_scheme, float).reshape(shape)
         nc["front_x"][a:b] = np.asarray(rec.front_x, float)
-        for lst in (rec.probe_t, rec.probe_p, rec.probe_p_scheme, rec.front_x):
+        for lst in (rec.probe_t, rec.probe_p, rec.probe_u, rec.probe_v, rec.probe_p_scheme,
+                    rec.front_x):
             lst.clear()
         self.n_probe = b
 
@@ -354,7 +356,8 @@ def finalise(src_path, dst_path, attrs):
                          src["probe_y"].values, src["probe_time"].values[:m],
                          src["probe_p"].values[:m],
                          src["probe_p_scheme"].values[:m] if "probe_p_scheme" in src else None,
-                         src["front_x"].values[:m], attrs, fields=None)
+                         src["front_x"].values[:m], attrs, fields=None,
+                         **{k: src[k].values[:m] for k in ("probe_u", "probe_v") if k in src})
         ds.to_netcdf(dst_path, engine="netcdf4")
     n_particle = ds.sizes["particle"]
     ct = max(1, min(n, CHUNK_BYTES // (4 * max(n_particle, 1))))

@@ -7,6 +7,7 @@ import numbers
 from dataclasses import dataclass, field, fields
 from typing import Callable
 
+from ..cases.probelines import check_lines
 from ..errors import ConfigError
 
 DEFAULT_PERTURB = 0.05  # ensemble members' initial displacement, in dx (studies/ensembles)
@@ -22,6 +23,7 @@ class RunConfig:
     out: str | None = None        # the run's netCDF file; None: <case>-<scheme>.nc
     settings: dict = field(default_factory=dict)  # case and numerics, scheme.KEY
     probes: dict = field(default_factory=dict)    # {name: (x, y)} added to the case's
+    probe_lines: dict = field(default_factory=dict)  # {name: (x0, y0, x1, y1, n)}, the same
     threads: int | None = None    # numba threads; None: as they are
     progress: Callable | None = None  # called with t after every step
     resume: bool = False          # continue ``out`` from its checkpoint
@@ -44,6 +46,7 @@ class RunConfig:
         given = {k: v for k, v in config.items() if v is not None}  # None: the default
         made = cls(**{**given, "settings": dict(given.get("settings") or {}),
                       "probes": dict(given.get("probes") or {}),
+                      "probe_lines": dict(given.get("probe_lines") or {}),
                       "observers": tuple(given.get("observers") or ())})
         made.check()
         return made
@@ -60,6 +63,7 @@ class RunConfig:
             raise ConfigError(f"dt_out = {self.dt_out}: must be > 0")
         if self.member is not None:
             check_member(self.member, self.perturb, self.seed)
+        check_lines(self.probe_lines)
 
 
 def check_resolution(resolution):

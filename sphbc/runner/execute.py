@@ -6,6 +6,7 @@ any executor; nothing unpicklable crosses the call.
 import numba
 
 from ..cases.builtin import CASES, build_case, is_case_file
+from ..cases.probelines import check_lines, expand
 from ..errors import ConfigError, PluginError
 from ..core.numerics import NUMERICS
 from ..contract.params import resolve
@@ -30,12 +31,36 @@ def split_settings(settings):
 DEFAULT_SCHEME = "liu-shao"
 
 
+def run_probes(the_case, probes=None, probe_lines=None):
+    """The probes of a run: the case's, ``probes`` {name: (x, y)} and the points of the
+    case's and the run's ``probe_lines`` (a run's line replaces a case file's of the same
+    name), checked against the tank and the probe names; sets ``the_case.probe_lines`` to
+    the lines the run records."""
+    all_probes = dict(the_case.probes)
+    all_probes.update(probes or {})
+    lines = {**the_case.probe_lines, **check_lines(probe_lines)}
+    all_probes.update(expand(lines, all_probes, the_case.tank_length, the_case.tank_height))
+    the_case.probe_lines = lines
+    return all_probes
+
+
+def check_probe_lines(case="dambreak", settings=None, probes=None, probe_lines=None):
+    """Refuse, in one line and before any run starts (``compare`` makes no folder), probe
+    lines that :func:`prepare` would refuse; builds the case only when there are lines."""
+    if not probe_lines:
+        return
+    general, _ = split_settings(settings)
+    case_given = {k: v for k, v in general.items() if k not in NUMERICS}
+    run_probes(build_case(case, case_given), probes, probe_lines)
+
+
 def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes=None,
-            observers=(), schemes=None):
+            observers=(), schemes=None, probe_lines=None):
     """Return (Simulation, Recorder) ready to run.
 
     ``case`` is a built-in case name or the path of a TOML case file; ``scheme`` and
-    ``resolution`` left None take the case file's values, else liu-shao and 40.  The
+    ``resolution`` left None take the case file's values, else liu-shao and 40;
+    ``probe_lines`` {name: (x0, y0, x1, y1, n)} add n probes each (:func:`run_probes`).  The
     settings override a case file's [numerics]; its [scheme] parameters apply when its
     scheme is the one run, under the ``scheme.`` settings.
     """
@@ -70,8 +95,7 @@ def prepare(case="dambreak", scheme=None, resolution=None, settings=None, probes
     except Exception as exc:
         raise PluginError(f"plugin {info.provider!r}: factory of scheme {scheme!r} raised "
                           f"{type(exc).__name__}: {exc}") from None
-    all_probes = dict(the_case.probes)
-    all_probes.update(probes or {})
+    all_probes = run_probes(the_case, probes, probe_lines)
     recorder = Recorder(all_probes)
     sim = Simulation(the_case, numerics, resolution, scheme, plugin, params,
                      observers=(recorder, *observers))
@@ -114,7 +138,8 @@ def execute(config):
             raise ConfigError(f"threads = {c.threads}: must be in [1, "
                               f"{numba.config.NUMBA_NUM_THREADS}]")
         numba.set_num_threads(int(c.threads))
-    sim, recorder = prepare(c.case, c.scheme, c.resolution, c.settings, c.probes, c.observers)
+    sim, recorder = prepare(c.case, c.scheme, c.resolution, c.settings, c.probes, c.observers,
+                            probe_lines=c.probe_lines)
     if c.member is not None:
         _perturb(sim, c.member, c.perturb, c.seed)
     t_end = sim.case.t_end if c.t_end is None else c.t_end

@@ -322,6 +322,10 @@ def compare(case, schemes, out_dir, workers=None, **config):
     ``ensemble``, ``perturb``, ``seed``) and the run config's.
     """
     from ..errors import ConfigError
+    from .execute import check_probe_lines
+    # a bad probe line is the study's error, before any folder or run (not each run's refusal)
+    check_probe_lines(case, config.get("settings"), config.get("probes"),
+                      config.get("probe_lines"))
     paths, refused = run_schemes(case, schemes, out_dir, workers, **config)
     if not paths:
         raise ConfigError("every scheme refused the case: "
