@@ -171,3 +171,20 @@ def no_reference(tmp_path, monkeypatch):
     monkeypatch.delenv("SPHBC_REFERENCE_MIRROR", raising=False)
     monkeypatch.setattr(reference, "_absent_said", set())
     return empty
+
+
+from sphbc import hookimpl  # noqa: E402  (after SPHBC_BUILTIN_ONLY is set, at the top)
+
+
+class CtrlC:
+    """Observer: a Ctrl-C (KeyboardInterrupt) from the first step at or after ``at`` s."""
+
+    plugin_name = "ctrl-c"
+
+    def __init__(self, at=0.0205):
+        self.at = at
+
+    @hookimpl
+    def sphbc_step_end(self, sim):
+        if sim.t >= self.at:
+            raise KeyboardInterrupt

@@ -420,15 +420,7 @@ def test_probe_settings_do_not_change_the_flow():
 def test_interrupted_run_writes_what_it_has(tmp_path):
     """Ctrl-C (KeyboardInterrupt) mid-run: status 'interrupted', the file is still written
     with every snapshot and probe sample taken so far."""
-    from sphbc import hookimpl
-
-    class CtrlC:
-        plugin_name = "ctrl-c"
-
-        @hookimpl
-        def sphbc_step_end(self, sim):
-            if sim.t >= 0.0205:
-                raise KeyboardInterrupt
+    from conftest import CtrlC
 
     sim, path = api.execute({"case": "dambreak", "scheme": "mirror", "resolution": 8,
                              "t_end": 0.05, "dt_out": 0.01, "out": str(tmp_path / "i.nc"),

@@ -12,9 +12,10 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from sphbc import api, cli, hookimpl, stream
+from sphbc import api, cli, stream
 from sphbc.errors import SphbcError
 from sphbc.stream import checkpoint_path as _checkpoint
+from conftest import CtrlC
 
 
 def checkpoint_path(path):
@@ -23,15 +24,6 @@ def checkpoint_path(path):
 CONFIG = {"case": "dambreak", "scheme": "liu-shao", "resolution": 8, "dt_out": 0.01,
           "t_end": 0.05}
 ARGV = ["run", "dambreak", "--resolution", "8", "--dt-out", "0.01"]
-
-
-class CtrlC:
-    plugin_name = "ctrl-c"
-
-    @hookimpl
-    def sphbc_step_end(self, sim):
-        if sim.t >= 0.0205:
-            raise KeyboardInterrupt
 
 
 def interrupted(path, **config):

@@ -15,6 +15,7 @@ import sphbc
 from sphbc import api, cli, hookimpl
 from sphbc.cases.casefile import parse_case
 from sphbc.errors import ConfigError
+from conftest import CtrlC
 
 LINE = {"L": (0.05, 0.05, 1.1, 0.5, 6)}  # across the dam-break column, into the air
 
@@ -268,14 +269,6 @@ def test_bad_probe_line_in_a_case_file(line, words):
 def test_resume_with_probe_lines_is_bit_for_bit(tmp_path):
     """A run stopped mid-way and resumed writes the uninterrupted run's file, probe_u,
     probe_v and the line's probes included (tests/test_stream.py checks the rest)."""
-    class CtrlC:
-        plugin_name = "ctrl-c"
-
-        @hookimpl
-        def sphbc_step_end(self, sim):
-            if sim.t >= 0.0205:
-                raise KeyboardInterrupt
-
     config = {"case": "dambreak", "resolution": 8, "t_end": 0.05, "dt_out": 0.01,
               "probe_lines": LINE}
     _, ref = api.execute(dict(config, out=str(tmp_path / "ref.nc")))
