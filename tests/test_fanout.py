@@ -10,6 +10,7 @@ import xarray as xr
 from sphbc import api, cli
 from sphbc.ensemble import overlap_markdown, overlaps, statistics
 from sphbc.errors import ConfigError
+from sphbc.fanout import fan_out
 from sphbc.study import compare
 
 # variables that say when and how long a run took, not what it computed
@@ -115,6 +116,20 @@ def crashy_on_the_path(tmp_path, monkeypatch):
     monkeypatch.syspath_prepend(str(site))
     monkeypatch.setenv("SPHBC_BUILTIN_ONLY", "0")  # the workers inherit it (conftest.py)
     return site
+
+
+def test_a_run_that_kills_its_worker_loses_none_of_the_others(tmp_path, crashy_on_the_path):
+    """One worker holds both runs; the first kills the worker process.  The second, lost
+    with it, is run once more alone and completes; the first is reported failed."""
+    base = {"case": "hydrostatic", "resolution": 8, "t_end": 0.02, "dt_out": 0.01}
+    configs = [dict(base, scheme="crashy", settings={"scheme.mode": "exit"},
+                    out=str(tmp_path / "crash.nc")),
+               dict(base, scheme="mirror", out=str(tmp_path / "mirror.nc"))]
+    crash, mirror = fan_out(configs, ["crash", "mirror"], workers=1, progress=False)
+    assert crash.failed and crash.failed.startswith("KilledWorker"), crash
+    assert mirror.path == configs[1]["out"] and not mirror.failed, mirror
+    with xr.open_dataset(mirror.path) as ds:
+        assert ds.attrs["status"] == "completed"
 
 
 def test_a_sweep_delivers_every_point_a_failing_one_marked_and_resume_skips(

@@ -226,19 +226,21 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                 try:
                     for future in as_completed(futures):
                         i = index[future.key]
-                        try:
-                            outcome = future.result()
-                        except Exception as exc:  # KilledWorker: the process died
-                            why = ("the run's worker process died"
-                                   if type(exc).__name__ == "KilledWorker" else str(exc))
-                            outcome = Outcome(None, failed=f"{type(exc).__name__}: {why}")
-                        outcomes[i] = _label(outcome, labels[i])
+                        outcome = outcomes[i] = _label(_outcome_of(future), labels[i])
                         bar.update()
                         if offers:
                             _offer_cores(client, futures, cores, tokens)
                         if outcome.signal:
                             raise Interrupted(labels[i], outcome.signal,
                                               [o for o in outcomes if o])
+                    # a worker that dies takes every run it held with it, not only the one
+                    # that killed it: each run lost so goes once more, alone in the cluster
+                    for i, outcome in enumerate(outcomes):
+                        if (outcome.failed or "").startswith("KilledWorker"):
+                            again = client.submit(run_one, configs[i], threads, f"{token}-{i}",
+                                                  offers, key=f"sphbc-run-{i}-again-"
+                                                  f"{_key(labels[i])}", pure=False)
+                            outcomes[i] = _label(_outcome_of(again), labels[i])
                 except KeyboardInterrupt:
                     running = next((labels[i] for i, o in enumerate(outcomes) if o is None),
                                    "the study")
@@ -255,6 +257,17 @@ def _distributed(configs, labels, workers, scheduler, threads, progress):
                 if mark is not None and os.path.exists(mark):
                     os.remove(mark)
     return outcomes
+
+
+def _outcome_of(future):
+    """The :class:`Outcome` of a run's future (waiting for it); a run whose worker process
+    died is a failed outcome."""
+    try:
+        return future.result()
+    except Exception as exc:  # KilledWorker: the process died
+        why = ("the run's worker process died" if type(exc).__name__ == "KilledWorker"
+               else str(exc))
+        return Outcome(None, failed=f"{type(exc).__name__}: {why}")
 
 
 CONNECT_TIMEOUT = "10s"  # --scheduler: how long to try to reach it
