@@ -87,12 +87,11 @@ def _threads(threads):
 
 def _config(case, scheme, resolution, t_end, dt_out, probes, settings, threads,
             probe_lines=None):
-    from .cases.probelines import check_lines
     if scheme is not None and not isinstance(scheme, str):
         raise ConfigError(f"scheme = {scheme!r}: must be a scheme name (sphbc schemes)")
     return {"case": _case(case), "scheme": scheme, "resolution": resolution,
             "t_end": _number("t_end", t_end), "dt_out": _number("dt_out", dt_out, False),
-            "probes": _probes(probes), "probe_lines": check_lines(probe_lines),
+            "probes": _probes(probes), "probe_lines": probe_lines,
             "settings": _settings(settings), "threads": _threads(threads)}
 
 
@@ -181,6 +180,12 @@ _RUNNER_NAMES = ("prepare", "execute", "run_case", "perturb_member", "output_att
 
 
 def __getattr__(name):
+    if name in ("output_attrs", "case_attrs"):
+        from .io import attrs as _attrs
+        return getattr(_attrs, name)
+    if name == "DEFAULT_PERTURB":
+        from .runner.config import DEFAULT_PERTURB
+        return DEFAULT_PERTURB
     if name in _RUNNER_NAMES:
         from .runner import execute as _execute
         return getattr(_execute, name)

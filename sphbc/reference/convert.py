@@ -123,7 +123,7 @@ class Table:
     skip: object = 0
 
     def describe(self):
-        head = (f"after the Tecplot header (through its ZONE line)" if self.skip == "ZONE"
+        head = ("after the Tecplot header (through its ZONE line)" if self.skip == "ZONE"
                 else f"after {self.skip} header line(s)")
         return f"numeric table {head}, columns {', '.join(self.columns)}"
 

@@ -46,7 +46,7 @@ class RunConfig:
         given = {k: v for k, v in config.items() if v is not None}  # None: the default
         made = cls(**{**given, "settings": dict(given.get("settings") or {}),
                       "probes": dict(given.get("probes") or {}),
-                      "probe_lines": dict(given.get("probe_lines") or {}),
+                      "probe_lines": check_lines(given.get("probe_lines")),
                       "observers": tuple(given.get("observers") or ())})
         made.check()
         return made
@@ -63,7 +63,6 @@ class RunConfig:
             raise ConfigError(f"dt_out = {self.dt_out}: must be > 0")
         if self.member is not None:
             check_member(self.member, self.perturb, self.seed)
-        check_lines(self.probe_lines)
 
 
 def check_resolution(resolution):

@@ -10,9 +10,8 @@ from ..cases.probelines import check_lines, expand
 from ..errors import ConfigError, PluginError
 from ..core.numerics import NUMERICS
 from ..contract.params import resolve
-from ..io.attrs import case_attrs, output_attrs  # noqa: F401  (re-exported)
 from ..io.recorder import Recorder
-from .config import DEFAULT_PERTURB, RunConfig, check_member, check_resolution  # noqa: F401
+from .config import RunConfig, check_member, check_resolution
 from ..contract.registry import load_schemes
 from ..core.solver import Simulation
 

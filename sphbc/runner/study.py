@@ -43,7 +43,7 @@ def run_schemes(case, schemes, out_dir, workers=None, scheduler=None, threads=No
     through their entry points: one registered with :func:`sphbc.register_scheme` is seen
     there only if registering it is part of importing the main module.
     """
-    from .execute import DEFAULT_PERTURB
+    from .config import DEFAULT_PERTURB
     from ..cases.builtin import case_label
     from ..errors import ConfigError
     from .fanout import Interrupted, fan_out
