@@ -11,10 +11,9 @@ hydrodynamics" (CITATION.cff).  Theory and defaults: docs/schemes/liu-shao.md, d
       chi = 1 - |x| / Delta_d for |x| < Delta_d (else 0),
       f(q) = 2/3 (0 < q <= 2/3), 2q - 1.5q^2 (2/3 < q <= 1), 0.5 (2 - q)^2 (1 < q < 2), 0,
 
-  r_ij from the repulsive to the fluid particle, ``coef`` = 0.01 (the seed's); |x| in chi
-  (the seed: 0 < x < Delta_d) keeps the force on a particle above a station.
-* **Type 2, ghost particles** on the same stations at depths (``ghost_offset`` + k) dx
-  behind the wall down to 2h, mass rho0 dx^2; a right-angle corner is filled by a square lattice.
+  r_ij from the repulsive to the fluid particle, ``coef`` = 0.01 (the seed's), |x| in chi.
+* **Type 2, ghost particles** on the same stations at depths (``ghost_offset`` + k) dx behind
+  the wall down to 2h, mass rho0 dx^2; a right-angle corner is filled by a square lattice.
 * **Values** of both types (the seed's enhancement): rho, p from the fluid by Shepard or MLS
   (``interpolation`` = shepard; MLS guarded by ``mls_min_det``, ``mls_max_gain``); velocity
   from the Shepard average v~ relative to the wall's velocity v_w: free slip
@@ -35,6 +34,7 @@ in [0, T*]) with ``startup_guard`` = wall-distance (only the force up to its val
 ramped); ``own_pressure`` = load (``probe_p_scheme``: the force the wall exerts on the
 fluid per unit length, repulsion plus the ghosts' pair forces) or interpolated (MLS only).
 
+**Arcs** (:mod:`sphbc_plugins.liu_shao_arcs`): eq. 1's y, x from the circle; ghosts on rings.
 **Moving walls**: everything is built from the walls at t = 0 (:mod:`sphbc_plugins.liu_shao_layout`)
 and carried by their motion; velocities relative to the wall's, ``hydrostatic`` with g - a_w.
 **Loads** (``Case.loads``): the virtual set tagged with its walls, plus eq. 1's reaction -m_i F_i.
@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphbc.core.loads import reference_points
-from sphbc.core.periodic import images, periods
+from sphbc.core.periodic import periods
 from sphbc.eos import density_array
 from sphbc.errors import ConfigError
 from sphbc.interpolation import METHODS, SHEPARD, interpolate
@@ -54,8 +54,10 @@ from sphbc.record import fluid_values_at
 from sphbc.particles import ParticleSet
 from sphbc.registry import hookimpl
 from sphbc.wall_particles import hydrostatic_step
-from sphbc_plugins.liu_shao_layout import (GHOST, REPULSIVE, carrier_columns,  # noqa: F401
-                                           placed_carriers, placed_virtual, virtual_layout,
+from sphbc_plugins.liu_shao_arcs import arc_frame, arc_reach
+from sphbc_plugins.liu_shao_layout import (GHOST, REPULSIVE, arc_feet,  # noqa: F401
+                                           carrier_columns, imaged_carriers, placed_carriers,
+                                           placed_virtual, probe_stations, virtual_layout,
                                            wall_stations, wall_values)
 
 
@@ -84,18 +86,24 @@ def startup_ramp(t, duration):
 
 @njit(cache=True, inline="always")
 def seed_force(dx, dy, nx, ny, tx, ty, ds, back, fwd, coef_c2, h, along_normal, ramp=1.0,
-               kept=0.0):
+               kept=0.0, curv=0.0):
     """Seed eq. (1) force per unit mass on a fluid particle at (dx, dy) from a repulsive
     particle with normal (nx, ny), tangent (tx, ty) and spacing ds; (0, 0) out of range.
     The particle's tangential offset must also lie in (-back, fwd) (ds each, or 0 on the
     side of a sharp edge that lies beyond the particle's face).  With ``ramp`` < 1 (the
     start-up) the radial part coef_c2 f(q) / y becomes F - (1 - ramp) min(F, ``kept``):
     ramp F wherever F <= kept (from the initial wall distance on), F's excess over
-    ``kept`` unramped closer to the wall."""
-    yn = dx * nx + dy * ny
-    if yn <= 0.0:
-        return 0.0, 0.0
-    along = dx * tx + dy * ty
+    ``kept`` unramped closer to the wall.  On an arc (curvature ``curv`` != 0) y, x and
+    the normal are the circle's (:func:`sphbc_plugins.liu_shao_arcs.arc_frame`)."""
+    if curv == 0.0:
+        yn = dx * nx + dy * ny
+        if yn <= 0.0:
+            return 0.0, 0.0
+        along = dx * tx + dy * ty
+    else:
+        yn, along, nx, ny = arc_frame(dx, dy, nx, ny, tx, ty, curv)
+        if yn <= 0.0:
+            return 0.0, 0.0
     xt = abs(along)
     if xt >= ds or along <= -back or along >= fwd:
         return 0.0, 0.0
@@ -114,7 +122,7 @@ def seed_force(dx, dy, nx, ny, tx, ty, ds, back, fwd, coef_c2, h, along_normal, 
 
 
 @njit(cache=True, parallel=True)
-def repulsion(x, y, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, fwd, coef_c2, h,
+def repulsion(x, y, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, fwd, curv, coef_c2, h,
               along_normal, ramp, kept, ax, ay):
     """Add the seed's eq. (1) force of the repulsive particles within range, along
     r_ij / |r_ij| (the seed) or, with ``along_normal``, along the wall normal; ``ramp``,
@@ -123,14 +131,15 @@ def repulsion(x, y, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, fwd, coef_
         for k in range(start[i], start[i + 1]):
             j = index[k]
             fx, fy = seed_force(x[i] - rx_[j], y[i] - ry_[j], nx[j], ny[j], tx[j], ty[j],
-                                ds[j], back[j], fwd[j], coef_c2, h, along_normal, ramp, kept)
+                                ds[j], back[j], fwd[j], coef_c2, h, along_normal, ramp, kept,
+                                curv[j])
             ax[i] += fx
             ay[i] += fy
 
 
 @njit(cache=True)
-def repulsion_loads(x, y, m, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, fwd, body, cx,
-                    cy, coef_c2, h, along_normal, ramp, kept, out):
+def repulsion_loads(x, y, m, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, fwd, curv, body,
+                    cx, cy, coef_c2, h, along_normal, ramp, kept, out):
     """Add to ``out[b]`` = (fx, fy, mz) the reaction -m_i F_ij of each pair of
     :func:`repulsion` (fluid i, carrier j of wall b = ``body[j]``) and its moment about
     (cx[b], cy[b]), the force applied at the carrier; one thread, in list order."""
@@ -138,7 +147,8 @@ def repulsion_loads(x, y, m, start, index, rx_, ry_, nx, ny, tx, ty, ds, back, f
         for k in range(start[i], start[i + 1]):
             j = index[k]
             fx, fy = seed_force(x[i] - rx_[j], y[i] - ry_[j], nx[j], ny[j], tx[j], ty[j],
-                                ds[j], back[j], fwd[j], coef_c2, h, along_normal, ramp, kept)
+                                ds[j], back[j], fwd[j], coef_c2, h, along_normal, ramp, kept,
+                                curv[j])
             b = body[j]
             gx, gy = -m[i] * fx, -m[i] * fy
             out[b, 0] += gx
@@ -162,14 +172,15 @@ def _fluid_near(px, py, fgrid):
 
 
 @njit(cache=True)
-def station_loads(stations, members, member_start, cx, cy, cnx, cny, ctx, cty, cds,
-                  cback, cfwd, vx, vy, vu, vv, vrho, vp, vm, fx, fy, fu, fv, frho, fp, fm, fgrid,
-                  h, kernel_id, c0, alpha, nu, coef_c2, along_normal, wall_pushes_only,
+def station_loads(stations, members, shares, member_start, cx, cy, cnx, cny, ctx, cty, cds,
+                  cback, cfwd, ccurv, vx, vy, vu, vv, vrho, vp, vm, fx, fy, fu, fv, frho, fp, fm,
+                  fgrid, h, kernel_id, c0, alpha, nu, coef_c2, along_normal, wall_pushes_only,
                   ramp=1.0, kept=0.0):
     """Normal force per unit depth [N/m] that each station in ``stations`` exerts on the
     fluid: its seed repulsion (with the start-up ``ramp``, ``kept`` of :func:`seed_force`)
     plus the momentum-equation pair forces (pressure and viscosity) of its virtual
-    particles ``members[member_start[k]:member_start[k + 1]]``, all projected on the
+    particles ``members[member_start[k]:member_start[k + 1]]`` (each times its ``shares``:
+    1 but behind an arc, :mod:`sphbc_plugins.liu_shao_arcs`), all projected on the
     station's normal."""
     out = np.zeros(stations.size)
     r2max = 4.0 * h * h
@@ -179,7 +190,7 @@ def station_loads(stations, members, member_start, cx, cy, cnx, cny, ctx, cty, c
         for i in _fluid_near(cx[s], cy[s], fgrid):
             ax, ay = seed_force(fx[i] - cx[s], fy[i] - cy[s], cnx[s], cny[s], ctx[s], cty[s],
                                 cds[s], cback[s], cfwd[s], coef_c2, h, along_normal, ramp,
-                                kept)
+                                kept, ccurv[s])
             load += fm[i] * (ax * cnx[s] + ay * cny[s])
         for q in range(member_start[k], member_start[k + 1]):
             j = members[q]
@@ -196,7 +207,7 @@ def station_loads(stations, members, member_start, cx, cy, cnx, cny, ctx, cty, c
                                                  pi_rho2, frho[i], vrho[j],
                                                  vp[j] / (vrho[j] * vrho[j]), vm[j], h,
                                                  kernel_id, c0, alpha, nu)
-                load += fm[i] * (ax * cnx[s] + ay * cny[s])
+                load += shares[q] * fm[i] * (ax * cnx[s] + ay * cny[s])
         out[k] = load
     return out
 
@@ -304,25 +315,15 @@ class LiuShao:
         y0 = 0.5 * dx
         self.startup_kept = (self.coef * sim.c0 ** 2 * f_of_q(y0 / (0.75 * sim.h)) / y0
                              if self.startup_guard == "wall-distance" else np.inf)
-        reach = np.sqrt((1.5 * sim.h) ** 2 + dx ** 2)
+        reach = max(np.sqrt((1.5 * sim.h) ** 2 + dx ** 2), arc_reach(self.carriers, 1.5 * sim.h))
         self.carrier_reach = reach
-        # a periodic run: the carriers' images across the period (every column copied from
-        # its source, x, y shifted), within their reach plus the lists' 2h + skin of an end
-        # (the fluid goes up to about a skin past an end between wraps); carrier_source:
-        # the station each of them is
+        # a periodic run: the carriers' images across the period; carrier_source: the
+        # station each of them is
         c = self.carriers
-        src, ix, iy = images(c["x"], c["y"], sim.periodic, reach + sim.pairs.radius)
-        self.carrier_source = np.concatenate([np.arange(c["x"].size), src])
-        if src.size:
-            self.carriers_all = {k: np.ascontiguousarray(np.concatenate([v, v[src]]))
-                                 for k, v in c.items()}
-            self.carriers_all["x"] = np.ascontiguousarray(np.concatenate([c["x"], ix]))
-            self.carriers_all["y"] = np.ascontiguousarray(np.concatenate([c["y"], iy]))
-        else:
-            self.carriers_all = c
+        self.carriers_all, self.carrier_source = imaged_carriers(c, sim, reach)
 
         # virtual particles: type 1 (row on the wall) and type 2 rows behind it, at t = 0
-        v, self.members, self.member_bounds = virtual_layout(
+        v, self.members, self.member_bounds, self.member_share = virtual_layout(
             sim, stations, c, self.ghost_offset, self.wall_row_weight, self.edge_ghosts)
         self.vx = np.ascontiguousarray(v["x"])
         self.vy = np.ascontiguousarray(v["y"])
@@ -333,6 +334,7 @@ class LiuShao:
         self.wall_u = np.ascontiguousarray(v["wu"])  # v_w (surface) at each virtual particle
         self.wall_v = np.ascontiguousarray(v["wv"])
         self.rigid_zero = np.zeros(self.vx.size)  # the rigid velocity of still walls
+        self.arc_feet = arc_feet(v)  # where an arc's particles take a turning wall's speed
         if self.sample_at == "mirror":
             self.qx = np.ascontiguousarray(v["mx"])
             self.qy = np.ascontiguousarray(v["my"])
@@ -408,7 +410,7 @@ class LiuShao:
                                                                              f.x, f.y)
         ramp = self.ramp(sim.stage_time)
         repulsion(f.x, f.y, nb.start, nb.index, c["x"], c["y"], c["nx"], c["ny"], c["tx"],
-                  c["ty"], c["ds"], c["back"], c["fwd"], self.coef * sim.c0 ** 2, sim.h,
+                  c["ty"], c["ds"], c["back"], c["fwd"], c["curv"], self.coef * sim.c0 ** 2, sim.h,
                   self.direction == "normal", ramp, self.startup_kept, ax, ay)
         if sim.case.loads:  # this evaluation's carriers and pairs, for the loads
             self.evaluated = (c, nb, ramp)
@@ -423,7 +425,7 @@ class LiuShao:
         c, nb, ramp = self.evaluated
         f, out = sim.fluid, np.zeros((len(sim.walls), 3))
         repulsion_loads(f.x, f.y, f.m, nb.start, nb.index, c["x"], c["y"], c["nx"], c["ny"],
-                        c["tx"], c["ty"], c["ds"], c["back"], c["fwd"], c["body"],
+                        c["tx"], c["ty"], c["ds"], c["back"], c["fwd"], c["curv"], c["body"],
                         *reference_points(sim), self.coef * sim.c0 ** 2, sim.h,
                         self.direction == "normal", ramp, self.startup_kept, out)
         return {b: tuple(float(v) for v in out[b]) for b in range(out.shape[0])}
@@ -442,29 +444,16 @@ class LiuShao:
         return self._wall_load(sim, px, py)
 
     def _stations_at(self, sim, px, py, dx):
-        """Per probe (cached unless the walls move): the stations within dx along the wall
-        line the probe lies on (empty off the walls; the walls as they are now), their hat
-        weights, and their virtual particles as one array with each station's start in it."""
+        """Per probe (cached unless the walls move): its stations, their hat weights and
+        virtual particles (:func:`sphbc_plugins.liu_shao_layout.probe_stations`)."""
         key = (tuple(px), tuple(py))
         if sim.wall_motion is not None:
             self._probe_stations.clear()
         if key not in self._probe_stations:
             # a periodic run's images too: a probe near an end
-            c = placed_carriers(self.carriers_all, sim)
-            found = []
-            for x, y in zip(px, py):
-                dxs, dys = x - c["x"], y - c["y"]
-                normal = dxs * c["nx"] + dys * c["ny"]
-                along = np.abs(dxs * c["tx"] + dys * c["ty"])
-                near = np.flatnonzero((np.abs(normal) < 1e-6 * dx) & (along < dx))
-                weight = 1.0 - along[near] / dx
-                near = self.carrier_source[near]  # the station an image is
-                first, last = self.member_bounds[near], self.member_bounds[near + 1]
-                members = np.concatenate([self.members[a:b] for a, b in zip(first, last)]
-                                         or [np.zeros(0, np.int64)])
-                member_start = np.concatenate([[0], np.cumsum(last - first)])
-                found.append((near, weight, members, member_start))
-            self._probe_stations[key] = found
+            self._probe_stations[key] = probe_stations(
+                placed_carriers(self.carriers_all, sim), self.carrier_source, self.members,
+                self.member_bounds, self.member_share, px, py, dx)
         return self._probe_stations[key]
 
     def _wall_load(self, sim, px, py):
@@ -481,13 +470,13 @@ class LiuShao:
         self._fill_virtual(sim, grid)  # values (and places) for the current, post-step, time
         vp = sim.virtual_pressure(vs.p)
         out = np.full(len(px), np.nan)
-        for k, (stations, weights, members, member_start) in enumerate(
+        for k, (stations, weights, members, shares, member_start) in enumerate(
                 self._stations_at(sim, px, py, sim.dx)):
             if stations.size == 0:
                 continue
-            loads = station_loads(stations, members, member_start, c["x"], c["y"], c["nx"],
+            loads = station_loads(stations, members, shares, member_start, c["x"], c["y"], c["nx"],
                                   c["ny"], c["tx"], c["ty"], c["ds"], c["back"], c["fwd"],
-                                  vs.x, vs.y, vs.u, vs.v,
+                                  c["curv"], vs.x, vs.y, vs.u, vs.v,
                                   vs.rho, vp, vs.m, f.x, f.y, f.u, f.v, f.rho, f.p, f.m,
                                   grid.arrays, sim.h, sim.kernel_id, sim.c0, n["alpha"],
                                   n["nu"], self.coef * sim.c0 ** 2, self.direction == "normal",
@@ -502,4 +491,5 @@ def sphbc_register_schemes(register):
     register("liu-shao", LiuShao,
              "Liu & Shao repulsive (type 1) + ghost (type 2) particles, values interpolated "
              "from the fluid (seed paper)", PARAMS,
-             features=("no-slip", "free-slip", "wall-velocity", "periodic", "moving-walls"))
+             features=("no-slip", "free-slip", "wall-velocity", "periodic", "moving-walls",
+                       "curved-walls"))

@@ -10,15 +10,20 @@ carries its items with it, positions by ``MovingWalls.place``, normals, tangents
 velocities by ``MovingWalls.rotate`` (:func:`placed_carriers`, :func:`placed_virtual`).
 What is decided at t = 0 between two walls (a ghost dropped because another wall's face is
 nearer, points of two walls merged) stays as it was decided.  :func:`wall_values` gives the
-virtual particles' velocities relative to the present wall's.
+virtual particles' velocities relative to the present wall's.  Arcs: their stations follow
+the straight walls' (curvature ``curv`` != 0) and their particles the straight walls'
+particles (:mod:`sphbc_plugins.liu_shao_arcs`); an arc particle's rigid velocity is taken
+at its foot on the arc, so that a turning circle's particles carry its surface's speed.
 """
 import numpy as np
 from numba import njit
 
-from sphbc.core.periodic import periods
+from sphbc.core.periodic import images, periods
 from sphbc.errors import ConfigError
-from sphbc.geometry import CONCAVE, CONVEX, segment_stations, unique_points
+from sphbc.geometry import CONCAVE, CONVEX, STRAIGHT, segment_stations, unique_points
 from sphbc.wall_particles import nearest_face_weights, rival_segments
+from sphbc_plugins.liu_shao_arcs import (arc_stations, arc_virtual, carrier_offsets,
+                                         smooth_arc_joints)
 
 REPULSIVE, GHOST = 1, 2
 
@@ -30,8 +35,8 @@ def wall_stations(sim, dx):
     spans the period (a channel's plate, x in [x0, x1] exactly) has no ends there, its
     station at x1 is its station at x0, which the images put back (the core's for the
     virtual rows, the scheme's for the carriers).  Outside a periodic run the stations
-    themselves."""
-    out = [(wall, segment_stations(wall, dx)) for wall in sim.walls]
+    themselves.  An arc's segments get none here (:func:`liu_shao_arcs.arc_stations`)."""
+    out = [(wall, _straight_stations(wall, dx)) for wall in sim.walls]
     ends = periods(sim.periodic)
     if not ends:
         return out
@@ -59,6 +64,15 @@ def wall_stations(sim, dx):
     return kept
 
 
+def _straight_stations(wall, dx):
+    """segment_stations(wall, dx), an arc's segments without stations."""
+    stations = segment_stations(wall, dx)
+    if not wall.curved:
+        return stations
+    return [(a, t, n, length, s if arc is None else np.zeros(0))
+            for (a, t, n, length, s), arc in zip(stations, wall.arcs)]
+
+
 def sharp_ends(wall):
     """Per segment of ``wall``: (start is a convex vertex, end is a convex vertex)."""
     segs = wall.segments
@@ -73,12 +87,20 @@ def sharp_ends(wall):
 def carrier_columns(stations, dx, edge_repulsion):
     """The type-1 carriers, one per station: position x, y, normal nx, ny, tangent tx, ty,
     the tangential window (-back, fwd) of seed eq. (1) (dx each side; 0 beyond a sharp edge
-    with ``edge_repulsion`` = face), spacing ds = dx and ``body`` (the wall's index)."""
+    with ``edge_repulsion`` = face; and at a smooth joint with an arc), spacing ds = dx,
+    ``body`` (the wall's index) and curvature ``curv`` = 0; then the arcs' carriers
+    (:func:`liu_shao_arcs.arc_stations`)."""
     cols = {k: [] for k in ("x", "y", "nx", "ny", "tx", "ty", "back", "fwd", "body")}
     for body, (wall, wall_segments) in enumerate(stations):
         edges = sharp_ends(wall)
+        joints = smooth_arc_joints(wall) if wall.curved else None
         for seg, (a, t, n, length, s) in enumerate(wall_segments):
             back, fwd = np.full(s.size, dx), np.full(s.size, dx)
+            if joints is not None and s.size:  # an arc's stations push beyond the joint
+                if joints[seg][0] and s[0] < 1e-6 * dx:
+                    back[0] = 0.0
+                if joints[seg][1] and s[-1] > length - 1e-6 * dx:
+                    fwd[-1] = 0.0
             if edge_repulsion == "face":  # no push from beyond a sharp edge
                 start_is_edge, end_is_edge = edges[seg]
                 # stations run from the segment's start to its end; an edge is an
@@ -96,6 +118,11 @@ def carrier_columns(stations, dx, edge_repulsion):
                 cols[key].append(val)
     carriers = {k: np.ascontiguousarray(np.concatenate(v)) for k, v in cols.items()}
     carriers["ds"] = np.full(carriers["x"].size, dx)
+    carriers["curv"] = np.zeros(carriers["x"].size)
+    arcs, _ = arc_stations([wall for wall, _ in stations], dx, edge_repulsion)
+    if arcs is not None:
+        carriers = {k: np.ascontiguousarray(np.concatenate([v, arcs[k].astype(v.dtype)]))
+                    for k, v in carriers.items()}
     return carriers
 
 
@@ -105,8 +132,11 @@ def virtual_layout(sim, stations, carriers, ghost_offset, wall_row_weight, edge_
     mirror point mx, my, the mass fraction weight, the surface velocity wu, wv and body
     per particle, with ``members``, ``member_bounds``: each station's virtual particles
     (its row; a corner-filling ghost belongs to the corner's station on each of the two
-    walls) as ``members[member_bounds[k]:member_bounds[k + 1]]``."""
+    walls) as ``members[member_bounds[k]:member_bounds[k + 1]]``, each with its share of
+    that station's load (1 but behind an arc), ``shares``; ``arc`` marks the arcs'
+    particles (:func:`liu_shao_arcs.arc_virtual`)."""
     dx, depth_max = sim.dx, sim.support
+    c = carriers
     cols = {k: [] for k in ("x", "y", "nx", "ny", "kind", "corner", "mx", "my", "weight",
                             "station", "wu", "wv", "body")}
 
@@ -140,9 +170,12 @@ def virtual_layout(sim, stations, carriers, ghost_offset, wall_row_weight, edge_
     w_concave, w_convex = 1.0 - (1.0 - w_line) ** 2, w_line ** 2
     for body, (wall, wall_segments) in enumerate(stations):
         nseg = len(wall.segments)
+        joints = smooth_arc_joints(wall) if wall.curved else None
         for j, (point, kind, n_in, n_out) in enumerate(wall.vertices()):
             if kind == CONVEX:
                 continue  # sharp edges: the two faces' rows share the solid (edge weights)
+            if kind == STRAIGHT and joints is not None and joints[j][1]:
+                continue  # a smooth joint with an arc: no corner
             # vertex j joins segments j and j + 1: a corner particle's v_w is their mean
             vel = 0.5 * (wall.velocity[j] + wall.velocity[(j + 1) % nseg])
             if kind == CONCAVE:
@@ -179,10 +212,22 @@ def virtual_layout(sim, stations, carriers, ghost_offset, wall_row_weight, edge_
                 # ghosts behind a sharp edge: each solid point filled once (nearest-face,
                 # sphbc.wall_particles.nearest_face_weights), or both faces' rows
                 w = (np.ones(np.size(gx)) if edge_ghosts == "both-faces"
-                     else nearest_face_weights(gx, gy, d, rivals[seg], corner_tol))
+                     else nearest_face_weights(gx, gy, d, rivals[seg], corner_tol, n))
                 k = w > 0.0
                 add(gx[k], gy[k], n, GHOST, np.zeros(k.sum(), bool), bx[k] + d * n[0],
                     by[k] + d * n[1], body, w[k], station=station[k], vel=seg_vel)
+    cols["arc"] = [np.zeros(v.size, bool) for v in cols["x"]]
+    cols["station2"] = [np.full(v.size, -1, np.int64) for v in cols["x"]]
+    cols["share"] = [np.ones(v.size) for v in cols["x"]]
+    arcs, runs = arc_stations(sim.walls, dx, "face")
+    if runs:
+        for part in arc_virtual(sim.walls, runs, c["x"].size - arcs["x"].size, depths, dx,
+                                wall_row_weight, edge_ghosts, corner_tol):
+            size = part["x"].size
+            part.update(corner=np.zeros(size, bool), wu=np.zeros(size), wv=np.zeros(size),
+                        arc=np.ones(size, bool))
+            for key in cols:
+                cols[key].append(np.broadcast_to(part[key], (size,)).astype(cols[key][0].dtype))
     allc = {k: np.concatenate(v) for k, v in cols.items()}
     keep = unique_points(allc["x"], allc["y"], 1e-6 * dx)
     out = {k: v[keep] for k, v in allc.items()}
@@ -190,21 +235,70 @@ def virtual_layout(sim, stations, carriers, ghost_offset, wall_row_weight, edge_
     out["nx"], out["ny"] = out["nx"] / norm, out["ny"] / norm
     # the virtual particles of each station: its row (type 1 only when it has mass);
     # a corner-filling ghost belongs to the corner's station on each of the two walls
+    # (an arc's ghost is shared by the two stations beside it: ``share``, ``station2``)
     station_of = out["station"]
     massive = (out["kind"] == GHOST) | (out["weight"] > 0.0)
     row = np.flatnonzero((station_of >= 0) & massive)
-    pairs = [(row, station_of[row])]
-    c = carriers
+    pairs = [(row, station_of[row], out["share"][row])]
+    row2 = np.flatnonzero((out["station2"] >= 0) & massive)
+    if row2.size:
+        pairs.append((row2, out["station2"][row2], 1.0 - out["share"][row2]))
     for k, point in enumerate(corner_points):
         fill = np.flatnonzero(station_of == -2 - k)
         for st in np.flatnonzero(np.hypot(c["x"] - point[0], c["y"] - point[1]) < corner_tol):
-            pairs.append((fill, np.full(fill.size, st)))
-    member = np.concatenate([v for v, _ in pairs])
-    owner = np.concatenate([st for _, st in pairs])
+            pairs.append((fill, np.full(fill.size, st), np.ones(fill.size)))
+    member = np.concatenate([v for v, _, _ in pairs])
+    owner = np.concatenate([st for _, st, _ in pairs])
     order = np.argsort(owner, kind="stable")
     members = np.ascontiguousarray(member[order])
+    shares = np.ascontiguousarray(np.concatenate([w for _, _, w in pairs])[order])
     member_bounds = np.searchsorted(owner[order], np.arange(c["x"].size + 1))
-    return out, members, member_bounds
+    return out, members, member_bounds, shares
+
+
+def imaged_carriers(c, sim, reach):
+    """(carriers with their images, the station each of them is): in a periodic run the
+    carriers' images across the period (every column copied from its source, x, y shifted)
+    within their ``reach`` plus the lists' 2h + skin of an end (the fluid goes up to about
+    a skin past an end between wraps); else ``c`` itself and its own indices."""
+    src, ix, iy = images(c["x"], c["y"], sim.periodic, reach + sim.pairs.radius)
+    source = np.concatenate([np.arange(c["x"].size), src])
+    if not src.size:
+        return c, source
+    out = {k: np.ascontiguousarray(np.concatenate([v, v[src]])) for k, v in c.items()}
+    out["x"] = np.ascontiguousarray(np.concatenate([c["x"], ix]))
+    out["y"] = np.ascontiguousarray(np.concatenate([c["y"], iy]))
+    return out, source
+
+
+def probe_stations(c, source, members, member_bounds, shares, px, py, dx):
+    """Per probe (px, py): the stations of the carriers ``c`` (``source``: the station an
+    image is) within their spacing along the wall line (or circle) it lies on (none off
+    the walls), their hat weights, and their virtual particles and shares
+    (:func:`virtual_layout`) as one array with each station's start in it."""
+    found = []
+    for x, y in zip(px, py):
+        normal, along = carrier_offsets(c, x, y)  # an arc's: from its circle
+        along = np.abs(along)
+        near = np.flatnonzero((np.abs(normal) < 1e-6 * dx) & (along < c["ds"]))
+        weight = 1.0 - along[near] / c["ds"][near]
+        near = source[near]  # the station an image is
+        first, last = member_bounds[near], member_bounds[near + 1]
+        found.append((near, weight,
+                      np.concatenate([members[a:b] for a, b in zip(first, last)]
+                                     or [np.zeros(0, np.int64)]),
+                      np.concatenate([shares[a:b] for a, b in zip(first, last)] or [np.zeros(0)]),
+                      np.concatenate([[0], np.cumsum(last - first)])))
+    return found
+
+
+def arc_feet(v):
+    """(indices, x, y) of the arcs' particles of the virtual set ``v`` and their feet on
+    the arc (the midpoint of each and its mirror point), or None without arcs."""
+    k = np.flatnonzero(v["arc"])
+    if not k.size:
+        return None
+    return k, 0.5 * (v["x"][k] + v["mx"][k]), 0.5 * (v["y"][k] + v["my"][k])
 
 
 def placed_carriers(carriers, sim):
@@ -226,9 +320,10 @@ def placed_virtual(scheme, sim):
     """(x, y, nx, ny, qx, qy, wall u, wall v, rigid u, rigid v, (ax, ay)) of the virtual set
     of ``scheme`` (a :class:`sphbc_plugins.liu_shao.LiuShao` after setup) at the present
     walls: positions and sample points placed, normals turned, the wall's full velocity
-    at each particle (its surface velocity turned plus the rigid velocity there), the rigid
-    velocity alone (what a corner's free slip is relative to) and the rigid acceleration.
-    Without moving walls the setup's arrays, a zero rigid velocity and no acceleration."""
+    at each particle (its surface velocity turned plus the rigid velocity there: at its
+    foot for an arc's, :func:`arc_feet`), the rigid velocity alone (what a corner's free
+    slip is relative to) and the rigid acceleration.  Without moving walls the setup's
+    arrays, a zero rigid velocity and no acceleration."""
     s, m = scheme, sim.wall_motion
     if m is None:
         return (s.vx, s.vy, s.vnx, s.vny, s.qx, s.qy, s.wall_u, s.wall_v, s.rigid_zero,
@@ -239,6 +334,10 @@ def placed_virtual(scheme, sim):
     qx, qy = (x, y) if s.qx is s.vx else m.place(b, s.qx, s.qy)
     su, sv = m.rotate(b, s.wall_u, s.wall_v)
     ru, rv = m.velocity(b, x, y)
+    if s.arc_feet is not None:  # a turning circle: its surface's speed
+        k, fx, fy = s.arc_feet
+        ru, rv = np.array(ru, float), np.array(rv, float)
+        ru[k], rv[k] = m.velocity(b[k], *m.place(b[k], fx, fy))
     accel = m.acceleration(b, x, y)
     c = np.ascontiguousarray
     return (c(x), c(y), c(nx), c(ny), c(qx), c(qy), c(su + ru), c(sv + rv), c(ru), c(rv),

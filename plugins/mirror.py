@@ -10,6 +10,9 @@ Before every force evaluation each fluid particle i within 2h of a straight wall
 
 with velocity relative to the wall's velocity v_W at the foot x_f = (x_i + x_g) / 2: free slip
 v_g = v_i - 2 ((v_i - v_W) . n) n (Libersky's symmetry condition) or no slip v_g = 2 v_W - v_i.
+On a circular arc the same across the tangent at the nearest point, where it lies in the arc's
+range: x_g = x_i - 2 d n, d the signed distance to the circle, n its normal there
+(:mod:`sphbc_plugins.mirror_arcs`; a smooth joint needs no corner image).
 At a tank corner c (concave as seen from the fluid) a particle within 2h of both walls also
 gets the point image x_g = 2 c - x_i with v_g = 2 V(c) - v_i (free slip: reflected across both
 walls, their v_w drop out) or 2 v_W(c) - v_i (no slip).  v_W = V(x_f) + v_w: V the wall's rigid
@@ -17,27 +20,24 @@ velocity (0 when still), v_w the segment's surface velocity (a lid, a belt; at a
 of its two segments').  ``slip`` = case: the case's condition, else free slip.  Equal pressure
 on both sides imposes dp/dn = 0 at the wall.  A sharp (convex) edge has no image: refused.
 
-**Moving walls**: the segments are rebuilt from the present walls (``sim.walls``) at each stage
-time, V varying along a rotating one; the sums are the still wall's in its frame (Galilean;
-tests/test_mirror_moving.py); the crossing reflection uses the walls at the step's end.  Without
-a motion none of this runs (bits kept).  Loads (``Case.loads``): each image tagged with its wall.
+**Moving walls**: segments and arcs rebuilt from ``sim.walls`` at each stage time (V varying
+along a rotating one; the still wall's sums in its frame, tests/test_mirror_moving.py; the
+crossing reflection at the step's end).  Loads: each image tagged with its wall.
 
 Choices the paper leaves open, with the defaults:
 
-* ``continuity_velocity`` = image: the images carry their image velocity into every sum
-  (Libersky); wall (v_w, v_W on a moving wall; as Adami et al. 2012 for wall particles)
-  or tangential (midway between particle and image) in the continuity sum only.
-* ``viscosity_factor`` = 20: the artificial viscosity alpha between a fluid particle and its
-  images is multiplied by this (DualSPHysics' ViscoBoundFactor, Dominguez et al. 2022, Comput.
-  Part. Mech. 9:867).  Under free slip the velocity difference to an image is normal to the
-  wall, so it brakes the approach and adds no tangential friction.
-* ``reflect_crossing`` = true: after each step a particle found behind a wall segment is
-  replaced by its image, x <- x - 2 d n, v <- its image velocity (under the symmetry
-  condition the image of a particle that crossed is one entering from the other side); the
-  count is the output attribute ``mirror_reflections``.
-* ``crossing_restitution`` e = 1: the reflected particle leaves with -e times the normal
-  velocity it crossed with (1: its image's; e < 1 an inelastic wall collision, as in the
-  particle-collision wall model of Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).
+* ``continuity_velocity`` = image: the images' velocity in every sum (Libersky); wall (v_W;
+  Adami et al. 2012) or tangential (midway to the image) in the continuity sum only.
+* ``viscosity_factor`` = 20: alpha between a fluid particle and its images is multiplied by
+  this (DualSPHysics' ViscoBoundFactor, Dominguez et al. 2022, Comput. Part. Mech. 9:867);
+  under free slip it brakes the approach and adds no tangential friction.
+* ``reflect_crossing`` = true: after each step a particle found behind a wall (segment or
+  arc) is replaced by its image, x <- x - 2 d n, v <- its image velocity; the count is the
+  output attribute ``mirror_reflections``.  ``crossing_restitution`` e = 1: it leaves with -e
+  times the normal velocity it crossed with (e < 1 an inelastic wall collision, as in
+  Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).
+* ``arc_slip`` = zero-stress: under free slip an arc's image has u_t r_g / r_i (zero shear
+  stress on a curve); tangent keeps u_t, whose stress drove a layer round a cylinder (docs).
 """
 import numpy as np
 from numba import njit
@@ -49,6 +49,8 @@ from sphbc.geometry.motion import Pose
 from sphbc.params import Param, takes
 from sphbc.particles import ParticleSet
 from sphbc.registry import hookimpl
+from sphbc_plugins.mirror_arcs import (arc_images, arc_normals, arc_rows, arc_turn,
+                                       check_radii, reflect_behind_arcs)
 
 WALL_IMAGE, CORNER_IMAGE = 1, 2
 PAPER_SLIP = "free-slip"  # Libersky et al.'s symmetry condition, where the case sets none
@@ -154,6 +156,11 @@ PARAMS = {
                               "ViscoBoundFactor)", low=0.0, high=1000.0),
     "reflect_crossing": Param(True, "replace a particle found behind a wall after a step by its "
                               "image (the symmetry condition's own answer to crossing)"),
+    "arc_slip": Param("zero-stress", "free slip at an arc: the image turns at the particle's "
+                      "angular velocity about the centre (zero-stress: r d(u_theta/r)/dr = 0 "
+                      "at the wall) or keeps its tangential velocity, reflected across the "
+                      "tangent (tangent: Libersky's straight-wall rule, d u_theta/dr = 0)",
+                      choices=("zero-stress", "tangent")),
     "crossing_restitution": Param(1.0, "normal velocity a reflected crossing particle leaves "
                                   "with, as a fraction of the one it arrived with (1: its "
                                   "image's, elastic; 0: it stays at its mirrored position)",
@@ -166,8 +173,9 @@ class MirrorGhosts:
     """Libersky ghost mirroring (one instance per run)."""
 
     def __init__(self, *, slip, reflect_crossing, continuity_velocity, crossing_restitution,
-                 viscosity_factor):
+                 viscosity_factor, arc_slip):
         self.slip = slip
+        self.arc_turn = arc_slip == "zero-stress"
         self.viscosity_factor = viscosity_factor
         self.crossing_restitution = crossing_restitution
         self.continuity_velocity = continuity_velocity
@@ -180,19 +188,24 @@ class MirrorGhosts:
         # the condition applied: own parameter, else the case's, else Libersky's free slip
         self.no_slip = sim.wall_slip(self.slip, PAPER_SLIP) == "no-slip"
         self._build(sim.walls)
+        check_radii(self.arc_list, sim.walls, self._body[self._first_arc:], sim.support)
 
     def _build(self, walls):
-        """The segments and corners of ``walls`` (at setup the walls at t = 0; on a moving
-        wall, before each image pass, the walls at the stage time): ``segments`` (a, t, n,
-        length, v_w), ``corners`` (c, n_in, n_out, v_w), their rows ``_segs`` and
-        ``_corners`` for :func:`mirror_images`, ``_wall_uv`` the surface velocity of each
-        row, ``_body`` the index in ``walls`` of each row's wall."""
+        """The straight segments, corners and arcs of ``walls`` (at setup the walls at t = 0;
+        on a moving wall, before each image pass, the walls at the stage time): ``segments``
+        (a, t, n, length, v_w), ``corners`` (c, n_in, n_out, v_w), their rows ``_segs`` and
+        ``_corners`` for :func:`mirror_images`, the arcs' rows ``_arcs`` (and ``arc_list``)
+        for :func:`sphbc_plugins.mirror_arcs.arc_images`, ``_wall_uv`` the surface velocity
+        of each row (segments, corners, arcs), ``_body`` the index in ``walls`` of each
+        row's wall."""
         self.segments = []
         self.corners = []
         seg_body, corner_body = [], []
         for k, wall in enumerate(walls):
             nseg = len(wall.segments)
-            for (a, b), vel in zip(wall.segments, wall.velocity):
+            for (a, b, arc), vel in zip(wall.pieces(), wall.velocity):
+                if arc is not None:  # mirrored across the arc, not its chord
+                    continue
                 t, n, length = frame(a, b)
                 self.segments.append((a, t, n, length, vel))
                 seg_body.append(k)
@@ -211,9 +224,12 @@ class MirrorGhosts:
                               np.float64).reshape(-1, 9)
         self._corners = np.array([[c[0], c[1], n1[0], n1[1], n2[0], n2[1], w[0], w[1]]
                                   for c, n1, n2, w in self.corners], np.float64).reshape(-1, 8)
-        # the surface velocity of each row of segs, then of corners (the images' v_w)
-        self._wall_uv = np.concatenate([self._segs[:, 7:9], self._corners[:, 6:8]])
-        self._body = np.array(seg_body + corner_body, np.int64)
+        self._arcs, self.arc_list, arc_body = arc_rows(walls)
+        self._first_arc = len(self.segments) + len(self.corners)
+        # the surface velocity of each row of segs, corners, arcs (the images' v_w)
+        self._wall_uv = np.concatenate([self._segs[:, 7:9], self._corners[:, 6:8],
+                                        np.zeros((self._arcs.shape[0], 2))])
+        self._body = np.array(seg_body + corner_body + arc_body, np.int64)
 
     @hookimpl
     def sphbc_boundary_update(self, sim):
@@ -231,6 +247,11 @@ class MirrorGhosts:
         gx, gy, gu, gv, src, kind, wall = mirror_images(x, y, f.u, f.v, self._segs,
                                                         self._corners, sim.support,
                                                         self.no_slip)
+        if self._arcs.shape[0]:  # a straight-walled run never comes here
+            more = arc_images(x, y, f.u, f.v, self._arcs, sim.support, self.no_slip,
+                              self.arc_turn, self._first_arc)
+            gx, gy, gu, gv, src, kind, wall = (np.concatenate(p) for p in
+                                               zip((gx, gy, gu, gv, src, kind, wall), more))
         wall_uv = None
         if moving is not None and src.size:
             gu, gv, wall_uv = self._relative_to_moving_wall(moving, x[src], y[src], f.u[src],
@@ -247,25 +268,34 @@ class MirrorGhosts:
         velocity of ``continuity_velocity = wall``.  Wall images: free slip
         v - 2 ((v - v_W) . n) n, no slip 2 v_W - v; corner images 2 V(c) - v (free slip)
         or 2 v_W(c) - v (no slip)."""
-        fx, fy = 0.5 * (xs + gx), 0.5 * (ys + gy)
+        fx, fy = 0.5 * (xs + gx), 0.5 * (ys + gy)  # on an arc: its nearest point
         ns = self._segs.shape[0]
         corner = kind == CORNER_IMAGE
+        arc = wall >= self._first_arc
         crow = wall[corner] - ns
         fx[corner], fy[corner] = self._corners[crow, 0], self._corners[crow, 1]
         ru, rv = moving.velocity(self._body[wall], fx, fy)  # rigid velocity V(x_f)
         uw, vw = ru + self._wall_uv[wall, 0], rv + self._wall_uv[wall, 1]
         gu, gv = np.empty(us.shape), np.empty(vs.shape)
-        seg = ~corner
+        seg = ~corner & ~arc
         rows = self._segs[wall[seg]]
         gu[seg], gv[seg] = self._reflected_velocity(us[seg], vs[seg], (rows[:, 4], rows[:, 5]),
                                                     (uw[seg], vw[seg]))
+        if arc.any():  # across the tangent at the foot
+            rows = self._arcs[wall[arc] - self._first_arc]
+            n = arc_normals(rows, xs[arc], ys[arc])
+            gu[arc], gv[arc] = self._reflected_velocity(us[arc], vs[arc], n, (uw[arc], vw[arc]),
+                                                        turn=arc_turn(rows, xs[arc], ys[arc],
+                                                                      self.arc_turn))
         cu, cv = (uw[corner], vw[corner]) if self.no_slip else (ru[corner], rv[corner])
         gu[corner], gv[corner] = 2.0 * cu - us[corner], 2.0 * cv - vs[corner]
         return gu, gv, (uw, vw)
 
     def _images_numpy(self, sim):
         """The images as numpy computes them wall by wall: the plain version that
-        :func:`mirror_images` reproduces (tests/test_mirror.py), for walls at rest."""
+        :func:`mirror_images` reproduces (tests/test_mirror.py), for straight walls at rest
+        (the arcs' images are checked against the analytic reflection instead,
+        tests/test_curved_ghosts.py)."""
         f = sim.fluid
         reach = sim.support
         parts = []
@@ -352,6 +382,9 @@ class MirrorGhosts:
             f.y[sel] -= 2.0 * ds * n[1]
             f.u[sel], f.v[sel] = self._reflected_velocity(f.u[sel], f.v[sel], n, w,
                                                           self.crossing_restitution)
+        if self._arcs.shape[0]:
+            self.reflections += reflect_behind_arcs(self, f, sim.support, poses,
+                                                    self._first_arc)
 
     @staticmethod
     def _poses_at(moving, t):
@@ -368,17 +401,20 @@ class MirrorGhosts:
     def sphbc_boundary_restore(self, sim, state):
         self.reflections = int(state["reflections"])
 
-    def _reflected_velocity(self, u, v, n, w, restitution=1.0):
+    def _reflected_velocity(self, u, v, n, w, restitution=1.0, turn=None):
         """Velocity mirrored across a wall of unit normal n and velocity w (the surface
         velocity v_w; on a moving wall v_W at the foot point; each one pair or one value per
         particle), relative to w: the normal part reversed and scaled by ``restitution`` (1:
-        the image's velocity), the tangential part kept (free slip) or reversed (no slip);
-        w added back only where it is not 0 (a still wall's bits)."""
+        the image's velocity), the tangential part kept (free slip; times ``turn`` where
+        given, an arc's zero-stress factor) or reversed (no slip); w added back only where
+        it is not 0 (a still wall's bits)."""
         ru, rv = u - w[0], v - w[1]
         un = ru * n[0] + rv * n[1]
         ut, vt = ru - un * n[0], rv - un * n[1]
         if self.no_slip:
             ut, vt = -ut, -vt
+        elif turn is not None:
+            ut, vt = turn * ut, turn * vt
         gu, gv = ut - restitution * un * n[0], vt - restitution * un * n[1]
         if np.any(w[0] != 0.0) or np.any(w[1] != 0.0):  # n, w: one each or one per particle
             gu, gv = gu + w[0], gv + w[1]
@@ -392,6 +428,7 @@ class MirrorGhosts:
 @hookimpl
 def sphbc_register_schemes(register):
     register("mirror", MirrorGhosts,
-             "Libersky et al. (1993) ghost mirroring across straight walls and tank corners",
-             PARAMS,
-             features=("no-slip", "free-slip", "wall-velocity", "periodic", "moving-walls"))
+             "Libersky et al. (1993) ghost mirroring across straight walls, circular arcs "
+             "and tank corners", PARAMS,
+             features=("no-slip", "free-slip", "wall-velocity", "periodic", "moving-walls",
+                       "curved-walls"))

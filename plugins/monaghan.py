@@ -2,16 +2,16 @@
 
 Theory and defaults: docs/schemes/monaghan.md; the core's equations: docs/physics.md.
 
-Wall particles sit on the wall lines at spacing ``spacing_over_dx`` * dx and push a fluid
-particle at distance r < r0 with the Lennard-Jones-like force per unit mass
+Wall particles sit on the walls (segments and circular arcs, by arc length) at spacing
+``spacing_over_dx`` * dx and push a fluid particle at r < r0 with the force per unit mass
 
     f = D [(r0/r)^p1 - (r0/r)^p2] r_ij / r^2,
 
 r_ij from the wall particle to the fluid particle (Monaghan 1994, eq. 4.1).  They do not
 enter the density or momentum sums: the fluid near a wall has a truncated kernel and no
-pressure from the wall.  Nor is there a tangential wall force (``wall_alpha`` below brakes only
-the normal approach): the wall is free-slip and cannot impose no-slip or a wall's surface
-velocity, so it declares "free-slip" (such a case is refused before the run) and "moving-walls".
+pressure from the wall.  Nor is there a tangential force (``wall_alpha`` brakes only the normal
+approach): the wall is free-slip, it cannot impose no-slip or a surface velocity (refused
+before the run); it declares "free-slip", "moving-walls" and "curved-walls" (radial normals).
 
 Moving walls (``sim.wall_motion``): the wall particles, made from the walls at t = 0 and tagged
 with their wall, are carried with it to the stage time (``m.place``; normals ``m.rotate``) and
@@ -107,9 +107,20 @@ def wall_viscosity(x, y, u, v, rho, start, index, wx, wy, wnx, wny, wu, wv, m_wa
 
 def segments_under(wx, wy, walls, tol):
     """(wall, segment index, inward normal, mask of the points (wx, wy) on that segment)
-    for every segment of ``walls``."""
+    for every segment of ``walls``; on an arc the points within ``tol`` of it (its circle,
+    its angle range widened by tol at each end) and the normal per point on it, (nx, ny)
+    of the mask's points: the exact arc normal at each, radial, into the fluid."""
     for wall in walls:
-        for j, (a, b) in enumerate(wall.segments):
+        for j, (a, b, arc) in enumerate(wall.pieces()):
+            if arc is not None:
+                off = np.abs(np.hypot(wx - arc.cx, wy - arc.cy) - arc.radius)
+                walked = arc.walked(wx, wy) * arc.radius  # arc length from its start
+                along = arc.closed | (walked < arc.length + tol) | \
+                    (walked > 2.0 * np.pi * arc.radius - tol)
+                on = (off < tol) & along
+                s, _, _ = arc.nearest(wx[on], wy[on])
+                yield wall, j, arc.normal(s), on
+                continue
             t, n, length = frame(a, b)
             rel_x, rel_y = wx - a[0], wy - a[1]
             along = rel_x * t[0] + rel_y * t[1]
@@ -118,8 +129,9 @@ def segments_under(wx, wy, walls, tol):
 
 
 def wall_particle_normals(wx, wy, walls, tol):
-    """Unit normal (into the fluid) at each wall particle: its segment's, or at a vertex
-    the normalised sum of the normals of the segments meeting there (the bisector)."""
+    """Unit normal (into the fluid) at each wall particle: its segment's (on an arc, the
+    arc's own there: radial), or at a vertex the normalised sum of the normals of the
+    segments meeting there (the bisector; at a smooth joint the common normal)."""
     nx = np.zeros(wx.size)
     ny = np.zeros(wx.size)
     for _, _, n, on in segments_under(wx, wy, walls, tol):
@@ -171,6 +183,26 @@ def wall_particles(walls, spacing):
             vsum[on] += wall.velocity[j, 1]
         su[mine], sv[mine] = usum / count, vsum / count
     return x, y, body, nx, ny, su, sv
+
+
+def nearest_arcs(px, py, walls):
+    """Per point, the :class:`sphbc.geometry.arcs.Arc` of the wall piece nearest to it, or
+    None where that piece is straight (the same choice as
+    :func:`sphbc.geometry.walls.nearest_segments`)."""
+    best = np.full(len(px), np.inf)
+    out = [None] * len(px)
+    x, y = np.asarray(px, float), np.asarray(py, float)
+    for wall in walls:
+        for a, b, arc in wall.pieces():
+            if arc is not None:
+                d = arc.nearest(x, y)[2]
+            else:
+                t, _, length = frame(a, b)
+                s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
+                d = np.hypot(x - (a[0] + s * t[0]), y - (a[1] + s * t[1]))
+            for k in np.flatnonzero(d < best - 1e-12):
+                best[k], out[k] = d[k], arc
+    return out
 
 
 @njit(cache=True)
@@ -341,8 +373,9 @@ class MonaghanRepulsive:
     @hookimpl
     def sphbc_wall_pressure(self, sim, px, py):
         """Wall load: the force (repulsion, and the wall viscosity if on) the wall particles
-        within dx of the probe (along its wall, hat-weighted) exert on the fluid, along the
-        wall normal, per unit length (wall-particle spacing).  Monaghan's wall has no
+        within dx of the probe (along its wall: its line, or its circle on an arc;
+        hat-weighted) exert on the fluid, along the wall normal (radial on an arc), per unit
+        length (wall-particle spacing).  Monaghan's wall has no
         pressure of its own, so this is the pressure a flush sensor would feel.  NaN off
         the walls.  Moving walls: the probes on the present walls (``sim.walls``), the wall
         particles placed there, the viscosity of the fluid's velocity relative to theirs."""
@@ -350,6 +383,7 @@ class MonaghanRepulsive:
         grid = CellGrid(f.x, f.y, self.reach)  # note (periodic runs): without the images
         pwx, pwy, pnx, pny, pwu, pwv = self.present(sim)
         normals = nearest_normals(px, py, sim.walls)
+        arcs = nearest_arcs(px, py, sim.walls)
         spacing = self.spacing_over_dx * sim.dx
         on_wall = distance_to_walls(px, py, sim.walls) < 1e-6 * sim.dx
         out = np.full(len(px), np.nan)
@@ -357,7 +391,10 @@ class MonaghanRepulsive:
             if not on_wall[k]:
                 continue
             d = np.hypot(pwx - x, pwy - y)
-            off = np.abs((pwx - x) * normals[k, 0] + (pwy - y) * normals[k, 1])
+            if arcs[k] is None:  # on the probe's wall line
+                off = np.abs((pwx - x) * normals[k, 0] + (pwy - y) * normals[k, 1])
+            else:  # on the probe's circle
+                off = np.abs(np.hypot(pwx - arcs[k].cx, pwy - arcs[k].cy) - arcs[k].radius)
             near = np.flatnonzero((d < sim.dx) & (off < 1e-6 * sim.dx))
             if near.size == 0:
                 continue
@@ -376,5 +413,5 @@ class MonaghanRepulsive:
 def sphbc_register_schemes(register):
     register("monaghan", MonaghanRepulsive,
              "Monaghan (1994) Lennard-Jones repulsive particles on the wall, no wall pressure",
-             PARAMS, features=("free-slip", "moving-walls"))  # no tangential force: no
-    # no-slip, no surface velocity v_w
+             PARAMS, features=("free-slip", "moving-walls", "curved-walls"))
+    # no tangential force: no no-slip, no surface velocity v_w

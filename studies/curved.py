@@ -12,10 +12,14 @@ Archimedes'; the observed order of the scheme's worst error; particles outside a
 ``start.md`` (the kernel sum of fluid and wall particles at the first fluid rings round the
 cylinder over the floor row's, with the rings and with the lattice clipped at dx/2), and
 ``couette.md`` (Taylor-Couette: the L-infinity error of u_theta over omega R_i, its
-observed order, the torque on the inner cylinder over the exact), ``cylinder-errors.png``
+observed order, the torque on the inner cylinder over the exact), ``array.md`` (the periodic
+cylinder array's drag at L/dx 30, 40, 60 against Sangani & Acrivos), ``dambreak.md`` (the dam
+break against a cylinder at H/dx 20 and 40, code-to-code), ``cylinder-errors.png``
 (the scheme's surface error against the angle).  The runs go to
 studies/out/curved.  Besides the case's h = 1.5 dx, adami runs at the core's default 1.3 dx
-(``h-1.3``, at 30 and 60), and on the floor (``floor``, at 60, reported only).
+(``h-1.3``, at 30 and 60), and on the floor (``floor``, at 60, reported only); mirror with
+its images' tangential velocity reflected across the tangent (``tangent``, at 30 and 60)
+instead of its default zero-stress turn.
 """
 import math
 import sys
@@ -32,8 +36,11 @@ OUT = HERE / "out" / "curved"
 SCHEMES = ["adami", "dbc", "mdbc", "marrone", "mirror", "liu-shao", "monaghan"]
 RESOLUTIONS = [30, 60, 120]  # radius 5, 10, 20 dx
 FINE = ["adami"]  # the schemes run at 120 without --fine (about 17 min a run on one core)
-VARIANTS = {"adami": [("h-1.3", {"h_over_dx": 1.3}), ("floor", {"position": "floor"})]}
+VARIANTS = {"adami": [("h-1.3", {"h_over_dx": 1.3}), ("floor", {"position": "floor"})],
+            "mirror": [("tangent", {"scheme.arc_slip": "tangent"})]}
 GAPS = [10, 20, 40]  # taylor-couette: the gap over dx; 40 for adami alone
+ARRAY = [30, 40, 60]  # cylinder-array: the cell over dx (>= 27: sphbc.cases.curved_flows)
+DAMBREAK = [20, 40]  # dambreak-cylinder: H/dx
 
 
 def configs(fine=False):
@@ -57,6 +64,12 @@ def configs(fine=False):
             name = f"couette-{scheme}-{gap}"
             out.append((name, {"case": "taylor-couette", "scheme": scheme, "resolution": gap,
                                "out": str(OUT / f"{name}.nc")}))
+        for case, prefix, resolutions in (("cylinder-array", "array", ARRAY),
+                                          ("dambreak-cylinder", "dambreak", DAMBREAK)):
+            for res in resolutions:
+                name = f"{prefix}-{scheme}-{res}"
+                out.append((name, {"case": case, "scheme": scheme, "resolution": res,
+                                   "out": str(OUT / f"{name}.nc")}))
     return out
 
 
@@ -163,6 +176,67 @@ def write_couette(runs):
     (FOLDER / "couette.md").write_text("\n".join(text) + "\n")
 
 
+def flow_rows(runs, prefix, measure, width):
+    """The rows of a table of ``prefix`` runs: [label, resolution, *measure(ds), outside,
+    wall s, status] (``width`` measured cells, "-" where the run did not complete)."""
+    from sphbc.analysis.metrics import outside_count
+    from sphbc.io.runfile import open_run
+    rows = []
+    for name, (path, why) in runs.items():
+        if not name.startswith(prefix + "-"):
+            continue
+        label, res = _label(name)
+        if path is None:
+            rows.append([label, res] + ["-"] * (width + 2) + ["refused: " + refusal(why)])
+            continue
+        ds = open_run(path)
+        done = ds.attrs["status"] == "completed"
+        cells = measure(ds) if done else [math.nan] * width
+        rows.append([label, res, *cells, int(outside_count(ds).max()),
+                     float(ds.attrs.get("wall_time_s", math.nan)), ds.attrs["status"]])
+    rows.sort(key=lambda r: (SCHEMES.index(study_common.scheme_of(r[0], SCHEMES)), r[1]))
+    return rows
+
+
+def array_measure(ds):
+    from sphbc.analysis.curved import cylinder_array_drag
+    d = cylinder_array_drag(ds)
+    return [d["C_D"], d["K"], 100 * (d["K"] / d["reference"] - 1), d["balance"]]
+
+
+def dambreak_measure(ds):
+    """Peak pressures [kPa] at the cylinder's upstream probe C0, its crest C90 and its lee
+    C180, with C0's time, and the largest horizontal and vertical loads [kN/m]."""
+    t = ds["probe_time"].values
+    p = {k: ds["probe_p"].sel(probe=k).values for k in ("C0", "C90", "C180")}
+    k0 = int(np.nanargmax(p["C0"]))
+    fx, fy = (ds[f"load_{c}"].sel(body="cylinder").values for c in ("fx", "fy"))
+    return [np.nanmax(p["C0"]) / 1e3, float(t[k0]), np.nanmax(p["C90"]) / 1e3,
+            np.nanmax(p["C180"]) / 1e3, np.nanmax(np.abs(fx)) / 1e3, np.nanmax(np.abs(fy)) / 1e3]
+
+
+def write_flows(runs):
+    arr = ["# Periodic cylinder array: drag against Sangani & Acrivos", "",
+           "cylinder-array (R = 0.02 m in a 0.1 m periodic cell, body-force driven, Re about "
+           "1): over the last fifth of the run, C_D = F_x / (mu U) (U the superficial "
+           "velocity), K = F_x / ((1 - phi) mu U) and its difference from Sangani & Acrivos' "
+           "Stokes value 30.30 at phi = 0.126, the balance F_x / (rho0 f (1 - phi) L^2) (1 "
+           "at steady state); most particles outside a wall; wall time [s].", ""]
+    arr += table(["scheme", "L/dx", "C_D", "K", "K vs 30.30 %", "balance", "outside",
+                  "wall s", "status"], flow_rows(runs, "array", array_measure, 4))
+    (FOLDER / "array.md").write_text("\n".join(arr) + "\n")
+    dam = ["# Dam break against a cylinder: the schemes side by side", "",
+           "dambreak-cylinder (Buchner's dam break with a cylinder of radius 0.12 m on the "
+           "floor, 6 mm above it, at x = 2.40 m; code-to-code, no reference): peak pressure "
+           "[kPa] at the cylinder's upstream probe C0 (and its time [s]), its crest C90 and "
+           "its lee C180; the largest |F_x| and |F_y| on it [kN/m]; most particles outside "
+           "a wall; wall time [s].", ""]
+    dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max |F_x|",
+                  "max |F_y|", "outside", "wall s", "status"],
+                 flow_rows(runs, "dambreak", dambreak_measure, 6))
+    (FOLDER / "dambreak.md").write_text("\n".join(dam) + "\n")
+
+
 def start_rows():
     """Kernel sums at t = 0 (fluid and adami's wall particles, h = 1.5 dx): per resolution
     and fill, the first two rings' mean, min and max over the floor row's."""
@@ -220,7 +294,8 @@ def figure(runs):
     from sphbc.io.runfile import open_run
     fig, ax = plt.subplots(figsize=(7, 4))
     for name, (path, _) in sorted(runs.items()):
-        if path is None or "-60" not in name or "floor" in name:
+        if path is None or not name.startswith("cylinder-") or "-60" not in name \
+                or "floor" in name:
             continue
         ds = open_run(path)
         if ds.attrs["status"] != "completed":
@@ -247,6 +322,7 @@ def main(argv=None):
     runs = study_common.study_runs(args, configs(args.tables or args.fine), OUT)
     write_cylinder(runs)
     write_couette(runs)
+    write_flows(runs)
     write_start()
     figure(runs)
     print((FOLDER / "cylinder.md").read_text())

@@ -37,12 +37,13 @@ LONG = {"piston": (40, ["adami", "dbc", "mdbc"]), "square": (40, SCHEMES)}
 # (g + a) / g = 2 (their defaults are set for still water under g), and a 0.5 s ramp (ten
 # periods 4 H / c0 of the column's lowest acoustic mode, which the 0.1 s ramp sets ringing,
 # not two) for liu-shao and adami; the piston at the core's h = 1.3 dx and alpha = 0.02
-# (h-1.3: every scheme; the case sets 1.5 and 0.01, studies/waves says why), and for adami
-# there with free-slip walls, a quarter of the artificial viscosity and none; the square's wake:
+# (h-1.3: every scheme; the case sets 1.5 and 0.01, studies/waves says why); the square's wake:
 # a background pressure (in rho0 c0^2) against the voids that open where p < 0 (the shear
 # study's cavity runs the same variants),
 # particle shifting (Sun et al.'s A = 4) against the disorder, and with it a higher sound
-# speed against the box's acoustic modes (period 2 L / c0: 2 s at the case's c0 = 10 U);
+# speed against the box's acoustic modes (period 2 L / c0: 2 s at the case's c0 = 10 U), and
+# against the fluid's mean density creeping up as voids open (a background pressure with
+# them, the density re-initialised, negative pressure kept on the walls);
 # marrone with clip-wall: the fluid in tension at the square's faces no longer pulls
 # itself through them (with the default clip-virtual it does, and diverges inside)
 H13 = {"h_over_dx": 1.3, "alpha": 0.02}  # the piston at the core's defaults (the case: 1.5, 0.01)
@@ -54,21 +55,20 @@ VARIANTS = {"tank": {"adami": [("no-a_w", {"scheme.wall_acceleration": False}),
                      "monaghan": [("D-10", {"scheme.D_over_gH": 10.0})]},
             "piston": {**{s: [("h-1.3", H13)] for s in ("dbc", "mdbc", "marrone", "mirror",
                                                          "liu-shao", "monaghan")},
-                       "adami": [("h-1.3", H13),
-                                 ("h-1.3-free-slip", {**H13, "scheme.slip": "free-slip"}),
-                                 ("h-1.3-alpha-0.005", {**H13, "alpha": 0.005}),
-                                 ("h-1.3-alpha-0", {**H13, "alpha": 0.0})]},
+                       "adami": [("h-1.3", H13)]},
             "square": {"adami": [("pb-0.01", {"background_pressure": 0.01}),
                                  ("pb-0.05", {"background_pressure": 0.05}),
                                  ("shift-4", {"shifting": 4.0}),
                                  ("shift-4-c0-20", {"shifting": 4.0, "c0_factor": 20.0}),
-                                 ("shift-4-c0-80", {"shifting": 4.0, "c0_factor": 80.0})],
+                                 ("shift-4-c0-80", {"shifting": 4.0, "c0_factor": 80.0}),
+                                 ("shift-4-c0-20-pb", {"shifting": 4.0, "c0_factor": 20.0,
+                                                       "background_pressure": 0.0025}),
+                                 ("reinit-shepard", {"reinit": "shepard"}),
+                                 ("keep", {"negative_pressure": "keep"})],
                        "marrone": [("clip-wall", {"negative_pressure": "clip-wall"})]}}
-# the variants of the long runs (--piston-40: the core's h and alpha, adami also without
-# artificial viscosity;
-# --square-40: adami's shifted square at two c0, marrone with clip-wall)
-LONG_VARIANTS = {"piston": {"adami": [("h-1.3", H13), ("h-1.3-alpha-0", {**H13, "alpha": 0.0})],
-                            "dbc": [("h-1.3", H13)], "mdbc": [("h-1.3", H13)]},
+# the variants of the long runs (--square-40: adami's shifted square at two c0, marrone with
+# clip-wall)
+LONG_VARIANTS = {"piston": {},
                  "square": {"adami": [("shift-4", {"shifting": 4.0}),
                                       ("shift-4-c0-20", {"shifting": 4.0,
                                                          "c0_factor": 20.0})],
@@ -233,15 +233,18 @@ def square_measure(ds, label, res, runs):
     from sphbc.analysis.moving import square_drag
     try:
         d = square_drag(ds)
+        t = ds["time"].values
+        rho = ds["rho"].values[(t >= 1.2) & (t <= 8.0)]  # snapshots in the window
+        creep = 100 * (float(np.nanmean(rho)) / float(ds.attrs["rho0"]) - 1.0)
         return (1.2, 8.0), [d["rms_over_mean"], d["mean"], d["ref_mean"], d["viscous_mean"],
-                            d["ref_viscous_mean"], d["peak_hz"], float(ds.attrs["c0"])]
+                            d["ref_viscous_mean"], d["peak_hz"], float(ds.attrs["c0"]), creep]
     except (ValueError, KeyError):
-        return (1.2, 8.0), [math.nan] * 7
+        return (1.2, 8.0), [math.nan] * 8
 
 
 def write_square(runs):
     header = ["scheme", "D/dx", "Cd RMS / mean", "Cd mean", "reference mean", "Cd_v mean",
-              "reference Cd_v", "noise peak Hz", "c0"] + COMMON
+              "reference Cd_v", "noise peak Hz", "c0", "mean rho %"] + COMMON
     return write_page(
         "square", "Moving square (SPHERIC 6, Re 100): drag against the reference",
         "Cd = -F_x / (0.5 rho0 U^2 D) from the loads on the square (pressure and viscous "
@@ -249,6 +252,7 @@ def write_square(runs):
         "the reference's mean there; the means, and those of the viscous part; the "
         "frequency of the largest peak of the difference's spectrum over that window (a "
         "closed box rings at multiples of c0 / (2 L), L = 10 m) and the run's c0 [m/s]; "
+        "the fluid's mean density over the window's snapshots, rho / rho0 - 1 in %; "
         "most particles outside a wall in any snapshot and the deepest (in dx); "
         "near-wall roughness (over rho0 U^2); wall time.", header,
         collect(runs, "square", square_measure, header))

@@ -187,7 +187,8 @@ BLOCKS = {
                "square": verbatim("square.md"), "sloshing": verbatim("sloshing.md")},
     "curved": {"cylinder": verbatim("cylinder.md", 0), "orders": verbatim("cylinder.md", 1),
                "couette": verbatim("couette.md", 0), "couette_orders": verbatim("couette.md", 1),
-               "start": verbatim("start.md")},
+               "start": verbatim("start.md"), "array": verbatim("array.md"),
+               "dambreak": verbatim("dambreak.md")},
     "waves": {"standing": verbatim("standing.md"), "piston": verbatim("piston.md")},
 }
 

@@ -114,6 +114,18 @@ FINDINGS = {
         "is 380",
         r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
         band(0.0004019, 0.25 * 0.0004019)),  # -+ 25 %
+    # the curved wall (sphbc.testing.curved): monaghan's launches at a cylinder diverge as at
+    # a straight wall (the first drawn example starts a particle at rest 0.25 dx off it)
+    ("monaghan", "no_crossing_curved", "default"): Finding(
+        "measured: 1 particle at rest 0.25 dx off the cylinder; the r^-12 force throws it "
+        "past the relaxed 100 sqrt(gH) guard at t = 0.000402 s (diverged: speed), as at a "
+        "straight wall",
+        r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
+        band(0.0004019, 0.25 * 0.0004019)),  # -+ 25 %
+    ("monaghan", "still_water_curved", "default"): Finding(
+        "measured RMS 8.67 % at H/dx 20, 4.47 % at H/dx 30 round the cylinder (> 3 %, t* = "
+        "5): no wall pressure, as in the straight tank",
+        r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(8.67, 0.87)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "

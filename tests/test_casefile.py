@@ -51,13 +51,16 @@ D_over_gH = 4.0
 """
 
 
-CODE_ONLY = {"standing-wave"}  # built in only: their initial velocity field is a function
+VELOCITY_FIELD = {"standing-wave"}  # built in only: their initial velocity field is a function
+PERIODIC_XY = {"cylinder-array"}  # built in only: a file is periodic along x in a channel only
+CODE_ONLY = VELOCITY_FIELD | PERIODIC_XY
 
 
-def test_only_cases_with_an_initial_velocity_field_lack_a_case_file():
+def test_only_cases_a_file_cannot_express_lack_a_case_file():
     for name in CASES:
         assert (EXAMPLES / f"{name}.toml").exists() != (name in CODE_ONLY), name
-        assert (build_case(name).velocity is not None) == (name in CODE_ONLY), name
+        assert (build_case(name).velocity is not None) == (name in VELOCITY_FIELD), name
+        assert (build_case(name).periodic[1] is not None) == (name in PERIODIC_XY), name
 
 
 @pytest.mark.parametrize("name", [c for c in CASES if c not in CODE_ONLY])

@@ -209,7 +209,8 @@ def test_wall_velocity_needs_the_declared_features():
     with pytest.raises(ValueError, match="does not declare no-slip, periodic, wall-velocity"):
         testing.check_property(ScaledWallVelocity, "wall_velocity")
     with pytest.raises(ValueError, match="scheme 'monaghan' does not declare no-slip, "
-                                         "periodic, wall-velocity .its features: free-slip"):
+                                         "periodic, wall-velocity .its features: "
+                                         "curved-walls, free-slip"):
         testing.check_property("monaghan", "wall_velocity")
     with pytest.raises(ValueError, match="unknown feature 'sliding'"):
         testing.scheme_under_test(ScaledWallVelocity, features=("sliding",))

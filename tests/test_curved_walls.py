@@ -2,7 +2,7 @@
 exact normals and signed distances of a cylinder and a round tank against the analytic
 circle, sampling at a spacing, smooth joints between arcs, a rigid motion carrying the
 centres, the run file's wall listing, and the one-line refusal of every scheme that does not
-declare ``curved-walls`` (none does yet)."""
+declare ``curved-walls``."""
 import math
 
 import numpy as np
@@ -85,21 +85,18 @@ def test_the_run_files_wall_listing_keeps_the_arcs():
     assert "arcs" not in wall_spec(plain)  # straight walls are listed as before
 
 
-CURVED = {"adami", "dbc", "mdbc", "marrone"}  # the schemes that declare curved-walls
-
-
-def test_schemes_without_curved_walls_refuse_a_curved_wall_in_one_line():
+def test_every_scheme_takes_a_curved_wall_and_one_that_does_not_declare_it_is_refused():
+    """Every built-in scheme declares curved-walls; a scheme without it (the example
+    plugin's kajtar, which declares none) is refused a case with an arc in one line."""
+    from types import SimpleNamespace
     case = build_case("hydrostatic")
     case.walls = list(case.walls) + [cylinder(0.6, 0.3, 0.1)]
-    schemes = load_schemes()
-    assert CURVED <= set(schemes)
-    for name, info in schemes.items():
-        if name in CURVED:
-            check_features(info, case)
-            continue
-        with pytest.raises(ConfigError) as err:
-            check_features(info, case)
-        assert "cannot take a curved wall" in str(err.value) and "\n" not in str(err.value)
+    for info in load_schemes().values():
+        check_features(info, case)
+    plain = SimpleNamespace(name="kajtar", features=frozenset())
+    with pytest.raises(ConfigError) as err:
+        check_features(plain, case)
+    assert "cannot take a curved wall" in str(err.value) and "\n" not in str(err.value)
 
 
 def test_a_cylinder_of_quarter_arcs_gets_even_rings_that_fill_its_annulus():
@@ -157,6 +154,30 @@ def test_fluid_beside_a_cylinder_starts_as_evenly_as_beside_a_straight_wall():
         assert ring.sum() > 50
         sums = _kernel_sums(f.x[ring], f.y[ring], x, y, vol, h)
         assert np.all(np.abs(sums / ref[0] - 1.0) < 1e-3), (k, sums.min(), sums.max())
+
+
+def test_rings_and_lattice_meet_half_way_to_another_wall():
+    """Where another wall is nearer than the rings' 8 dx, the rings fill the points nearer
+    to the arc and the lattice the rest: between concentric circles 10 dx apart every
+    particle sits on a ring (k + 1/2) dx from one of them (the two families meet half way,
+    ten rings), and under a cylinder 6.7 dx above the floor the floor's rows start at dx/2
+    (bent rings ran down to 1.2 dx above it) with no two particles closer than dx/2 (a ring
+    point that near a lattice point across the seam is left out)."""
+    case = build_case("taylor-couette")
+    dx = case.H / 10
+    f = case.initial_fluid(dx, 1000.0, 10.0, 0.0)
+    r = np.hypot(f.x - 1.0, f.y - 1.0)
+    rows = np.round((r - 0.25) / dx - 0.5, 6)
+    assert set(rows.tolist()) == set(float(k) for k in range(10))
+    case = build_case("cylinder-still")
+    dx = case.H / 20
+    f = case.initial_fluid(dx, 1000.0, 25.0, 9.81)
+    cx = case.extra["centre"][0]
+    under = np.abs(f.x - cx) < 0.6 * dx
+    assert abs(f.y[under].min() - 0.5 * dx) < 1e-9
+    pairs = np.hypot(f.x[:, None] - f.x[None, :], f.y[:, None] - f.y[None, :])
+    np.fill_diagonal(pairs, np.inf)
+    assert pairs.min() >= 0.5 * dx * (1 - 1e-6)
 
 
 @pytest.mark.slow

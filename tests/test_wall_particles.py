@@ -90,6 +90,24 @@ def test_block_solid_filled_once():
     np.testing.assert_allclose(lat.volume, DX * DX)
 
 
+def test_wall_standing_on_a_floor_fills_its_own_solid():
+    """A wall standing on a floor that runs on behind it (the piston's paddle): the solid
+    behind the paddle and above the floor's line is the paddle's, every lattice point of it
+    within the support filled once -- none dropped as nearer to the floor, whose fluid side
+    that is not -- and the floor's rows run on under it."""
+    from sphbc.geometry import Wall
+    paddle = Wall([(0.0, 0.6), (0.0, 0.0)], name="paddle")
+    floor = Wall([(-0.3, 0.0), (1.2, 0.0), (1.2, 0.6)], name="floor")
+    lat = wall_lattice([paddle, floor], DX, 2 * H)
+    keys = {tuple(k) for k in np.round(np.stack([lat.x, lat.y], 1) / DX - 0.5).astype(int)}
+    assert len(keys) == lat.n
+    behind = {(-1 - i, j) for i in range(3) for j in range(9)}  # 3 rows, up to 0.54 m
+    assert behind <= keys
+    assert {(i, -1 - j) for i in range(-5, 20) for j in range(3)} <= keys
+    paddle_rows = lat.body == 0
+    assert (lat.x[paddle_rows] < 0).all() and (lat.y[paddle_rows] > 0).all()
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.floats(3.0, 177.0).filter(lambda a: abs(a - 90.0) > 0.5))
 def test_concave_corner_of_any_angle_fills_its_sector(turn_deg):

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 
+from ..cases.curved_flows import sangani_acrivos, solid_fraction
+
 
 def cylinder_still(ds, window=0.5):
     """The still cylinder's errors, averaged over the last ``window`` seconds of probe
@@ -80,3 +82,47 @@ def taylor_couette_torque(ds, window=0.5):
     t = ds["probe_time"].values
     sel = t >= t[-1] - window * (ro - ri) ** 2 / nu - 1e-12
     return float(np.mean(ds["load_mz"].sel(body="inner").values[sel])) / exact
+
+
+def cylinder_array_drag(ds, window=0.2):
+    """The drag on the cylinder of ``cylinder-array`` (:mod:`sphbc.cases.curved_flows`),
+    averaged over the last ``window`` of the run (a fraction of its end time, in (0, 1]).
+
+    F_x is the mean ``load_fx`` on the body "cylinder" over the probe samples in the
+    window. U is the superficial velocity, the mean over the window's snapshots of
+    (1 - phi) <u>, where <u> is the particles' mean u. That is the flux per unit width
+    (1 / L^2) sum_j V_j u_j with every particle taken at the mean volume (1 - phi) L^2 / N
+    (the ring particles beside the cylinder differ by a few per cent, where u is small).
+
+    Returns {"F_x": [N/m], "U": [m/s], "C_D": F_x / (mu U) (Ellero & Adams' normalisation,
+    mu = rho0 nu), "K": F_x / ((1 - phi) mu U), "reference": sangani_acrivos(phi),
+    "balance": F_x / (rho0 f (1 - phi) L^2), "phi": phi}.  "K" is F / (mu U) as Sangani &
+    Acrivos define it. Their F is the drive per cell under a mean pressure gradient, rho f
+    L^2. A body force on the fluid alone loads the cylinder with rho f (1 - phi) L^2 at
+    steady state, the same velocity field less the gradient's push on the cylinder's
+    volume, so F = F_x / (1 - phi). "K" is what compares with "reference". "balance" is 1
+    at steady state, when the cylinder takes the whole drive."""
+    if not 0.0 < window <= 1.0:
+        raise ValueError(f"window = {window!r}: must be in (0, 1] (a fraction of the run)")
+    p = json.loads(ds.attrs["case_params"])
+    R, L, f = p["radius"], p["cell"], p["body_force"]
+    rho0 = float(ds.attrs["rho0"])
+    mu = rho0 * p["viscosity"]
+    phi = solid_fraction(R, L)
+    t_end = float(ds.attrs["t_end"])
+    start = t_end * (1.0 - window) - 1e-12
+    t = ds["probe_time"].values
+    fx = ds["load_fx"].sel(body="cylinder").values
+    sel = (t >= start) & np.isfinite(fx)
+    if not sel.any():
+        raise ValueError(f"no load sample in the last {window:g} of the run")
+    F = float(np.mean(fx[sel]))
+    times = ds["time"].values
+    snaps = np.flatnonzero(times >= start)
+    if not snaps.size:
+        raise ValueError(f"no snapshot in the last {window:g} of the run")
+    u = ds["u"].values[snaps]
+    U = float(np.mean([(1.0 - phi) * np.nanmean(row) for row in u]))
+    return {"F_x": F, "U": U, "C_D": F / (mu * U), "K": F / ((1.0 - phi) * mu * U),
+            "reference": sangani_acrivos(phi), "balance": F / (rho0 * f * (1.0 - phi) * L * L),
+            "phi": phi}

@@ -27,6 +27,7 @@ from .casefile import load_case
 from .flows import FLOW_CASES
 from .moving import MOVING_CASES
 from .curved import CURVED_CASES
+from .curved_flows import CURVED_FLOW_CASES
 from .waves import WAVE_CASES
 
 HYDROSTATIC = {
@@ -121,6 +122,7 @@ CASES = {
     **FLOW_CASES,  # poiseuille, couette, cavity (sphbc.cases.flows)
     **MOVING_CASES,  # accelerated-tank (sphbc.cases.moving)
     **CURVED_CASES,  # cylinder-still (sphbc.cases.curved)
+    **CURVED_FLOW_CASES,  # dambreak-cylinder, cylinder-array (sphbc.cases.curved_flows)
     **WAVE_CASES,  # standing-wave (sphbc.cases.waves)
 }
 

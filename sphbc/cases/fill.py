@@ -10,8 +10,13 @@ each with round(L_k / dx) particles evenly along its length L_k, each carrying t
 its cell of the annulus (rho0 r_k dtheta dx): the same rows as beside a straight wall, bent,
 continuing the wall's own rings (:func:`sphbc.geometry.arc_lattice.arc_rings`).  The rings
 reach one layer beyond the kernel support (2h = 2.6 dx at h = 1.3 dx: four rings), so that
-the first ring's sums do not see where the rings meet the lattice.  A ring point is kept
-where it lies in the water (a block or a region) and at least dx/2 from every other wall.
+the first ring's sums do not see where the rings meet the lattice -- or, where another
+wall is nearer than that, half way to it: the rings fill the points nearer to the arc
+than to any other wall, the lattice the rest (a cylinder 6.7 dx above the floor: rings
+down to 3.3 dx above it, not bent rings down to the floor, whose lowest row stood 1.2 dx
+off it; concentric circles: the inner and outer rings meet half way).  A ring point is
+kept where it lies in the water (a block or a region), at least dx/2 from every other wall
+and from the lattice points across that seam.
 
 Water regions (:class:`Region`) besides the rectangular blocks: circles, annuli and
 polygons, each filled with its own lattice from its bounding box's corner, its hydrostatic
@@ -109,15 +114,35 @@ def curved_fill(x, y, top, volume, walls, blocks, regions, dx):
     for wall in walls:
         if not wall.curved:
             continue
+        others = [w for w in walls if w is not wall]
         for _, arc in arc_runs(wall):
-            keep = ~ring_zone(x, y, arc, RING_LAYERS * dx)
-            x, y, top, volume = x[keep], y[keep], top[keep], volume[keep]
+            zone = ring_zone(x, y, arc, RING_LAYERS * dx)
+            if others:  # the lattice stays where another wall is as near
+                zone &= arc.nearest(x, y)[2] < distance_to_walls(x, y, others)
+            x, y, top, volume = x[~zone], y[~zone], top[~zone], volume[~zone]
             rx, ry, rv = fluid_rings(arc, dx)
             wet, rtop = in_blocks(rx, ry, blocks, regions)
-            others = [w for w in walls if w is not wall]
             if others:
-                wet &= distance_to_walls(rx, ry, others) >= 0.5 * dx * (1 - 1e-6)
+                near = distance_to_walls(rx, ry, others)
+                wet &= (near >= 0.5 * dx * (1 - 1e-6)) & (arc.nearest(rx, ry)[2] < near)
+                wet &= _clear_of(rx, ry, wet, x, y, arc, others, dx)
             x, y = np.concatenate([x, rx[wet]]), np.concatenate([y, ry[wet]])
             top = np.concatenate([top, rtop[wet]])
             volume = np.concatenate([volume, rv[wet]])
     return x, y, top, volume
+
+
+def _clear_of(rx, ry, wet, x, y, arc, others, dx):
+    """Per ring point: True unless it is one of ``wet`` within dx/2 of a lattice point (x, y)
+    across the seam where the rings of ``arc`` meet the lattice half way to ``others``
+    (only the points within 2 dx of that seam are compared)."""
+    def seam(px, py):
+        return np.abs(arc.nearest(px, py)[2] - distance_to_walls(px, py, others)) < 2 * dx
+    ok = np.ones(rx.size, bool)
+    ring = np.flatnonzero(wet & seam(rx, ry))
+    lat = np.flatnonzero(seam(x, y)) if x.size else np.zeros(0, int)
+    for chunk in np.array_split(ring, max(1, ring.size // 256)):
+        if chunk.size and lat.size:
+            d = np.hypot(rx[chunk, None] - x[None, lat], ry[chunk, None] - y[None, lat])
+            ok[chunk] = d.min(axis=1) >= 0.5 * dx * (1 - 1e-6)
+    return ok

@@ -116,21 +116,30 @@ def rival_pieces(walls, wall, own, concave=None, pieces=None):
             if not (other is wall and m in near)]
 
 
-def nearest_face_weights(px, py, depth, rivals, tol):
+def nearest_face_weights(px, py, depth, rivals, tol, normal=None):
     """Mass fraction of particles at (px, py), ``depth`` behind their own face: 0 where a
     rival piece (a, b, arc) -- behind a sharp edge, or through a solid thinner than the
     support -- is nearer than their own, 0.5 where as near, else 1 -- so each point of a
-    solid is filled once."""
+    solid is filled once.  With their face's inward ``normal`` (nx, ny), a rival counts only
+    where the particle is behind it or it faces away from that normal: a wall standing on
+    another (a paddle on a floor that runs on behind it) keeps its particles beside the
+    other's line, in its own solid, instead of leaving a hole there."""
     w = np.ones(np.size(px))
     for a, b, arc in rivals:
         if arc is not None:
-            dist = arc.nearest(px, py)[2]
+            s, signed, dist = arc.nearest(px, py)
+            rnx, rny = arc.normal(s)
         else:
-            t, _, length = frame(a, b)
+            t, n, length = frame(a, b)
             along = np.clip((px - a[0]) * t[0] + (py - a[1]) * t[1], 0.0, length)
             dist = np.hypot(px - a[0] - along * t[0], py - a[1] - along * t[1])
-        w[dist < depth - tol] = 0.0
-        tie = np.abs(dist - depth) <= tol
+            signed = (px - a[0]) * n[0] + (py - a[1]) * n[1]
+            rnx, rny = n
+        counts = np.ones(np.size(px), bool)
+        if normal is not None:
+            counts = (signed < tol) | (rnx * normal[0] + rny * normal[1] < -1e-9)
+        w[counts & (dist < depth - tol)] = 0.0
+        tie = counts & (np.abs(dist - depth) <= tol)
         w[tie] = np.minimum(w[tie], 0.5)
     return w
 
@@ -193,7 +202,7 @@ def wall_lattice(walls, dx, depth, scheme="this scheme"):
                                   "particles need a radius >= dx (refine the resolution)")
             group = rival_pieces(walls, wall, set(segs))
             x, y, nx, ny, d, ix, iy, vol = arc_rings(arc, dx, depth)
-            k = nearest_face_weights(x, y, d, group, tol) > 0.0
+            k = nearest_face_weights(x, y, d, group, tol, (nx, ny)) > 0.0
             add(x[k], y[k], (nx[k], ny[k]), d[k], ix[k], iy[k], vol[k], FACE, (0.0, 0.0))
         curved = {k for segs, _ in runs for k in segs}
         for seg, (a, b) in enumerate(wall.segments):
@@ -204,7 +213,7 @@ def wall_lattice(walls, dx, depth, scheme="this scheme"):
             for d in depths:
                 px = a[0] + s * t[0] - d * n[0]
                 py = a[1] + s * t[1] - d * n[1]
-                k = nearest_face_weights(px, py, d, rivals[seg], tol) > 0.0
+                k = nearest_face_weights(px, py, d, rivals[seg], tol, n) > 0.0
                 add(px[k], py[k], n, d, px[k] + 2 * d * n[0], py[k] + 2 * d * n[1],
                     ds * dx, FACE, wall.velocity[seg])
     if not cols["x"]:

@@ -101,13 +101,14 @@ class Geometry:
 
     def contains(self, x, y):
         """True where (x, y) is on the fluid side: inside the container (extended
-        straight up beyond its open top) and outside every obstacle."""
+        straight up beyond its open top) and outside every obstacle (an arc's inside by
+        its exact circle)."""
         pts = self.walls[0].points
         top = 1e3 * self.height
         container = np.vstack([[pts[0, 0], top], pts, [pts[-1, 0], top]])
         inside = _in_polygon(x, y, container)
         for obstacle in self.walls[1:]:
-            inside &= ~_in_polygon(x, y, obstacle.points)
+            inside &= ~_inside_obstacle(x, y, obstacle)
         return inside
 
     def crossed(self, x, y):
@@ -118,13 +119,30 @@ class Geometry:
 
     def reflected(self):
         """The left-right mirror image x -> length - x (point order reversed, so the
-        normals still point into the fluid)."""
+        normals still point into the fluid; an arc's centre mirrored, its sense kept: the
+        mirror and the reversal each flip it)."""
         walls = []
         for w in self.walls:
             pts = w.points[::-1].copy()
             pts[:, 0] = self.length - pts[:, 0]
-            walls.append(Wall(pts, closed=w.closed, name=w.name))
+            arcs = None
+            if w.arcs is not None:
+                # segment k of the reversed wall is segment n - 1 - k of the original (a
+                # closed wall's closing segment runs from its last point to its first)
+                order = (list(range(len(w.arcs) - 2, -1, -1)) + [len(w.arcs) - 1]
+                         if w.closed else list(range(len(w.arcs) - 1, -1, -1)))
+                arcs = tuple(None if w.arcs[k] is None else
+                             (self.length - w.arcs[k][0], w.arcs[k][1], w.arcs[k][2])
+                             for k in order)
+            walls.append(Wall(pts, closed=w.closed, name=w.name, arcs=arcs))
         return Geometry(self.kind, walls, self.length, self.height)
+
+
+def _inside_obstacle(x, y, wall):
+    """Inside the closed ``wall``: its outline with each arc drawn as 256 chords."""
+    outline = [np.asarray(a, float)[None, :] if arc is None else arc.polygon(256)[:-1]
+               for a, b, arc in wall.pieces()]
+    return _in_polygon(x, y, np.vstack(outline))
 
 
 def _in_polygon(x, y, pts):
@@ -144,16 +162,19 @@ def _in_polygon(x, y, pts):
 
 
 def nearest_wall_points(x, y, walls):
-    """Nearest point on any wall segment to each point: (px, py, distance)."""
+    """Nearest point on any wall segment or arc to each point: (px, py, distance)."""
     x = np.atleast_1d(np.asarray(x, float))
     y = np.atleast_1d(np.asarray(y, float))
     best = np.full(x.shape, np.inf)
     px, py = np.zeros(x.shape), np.zeros(x.shape)
     for wall in walls:
-        for a, b in wall.segments:
-            t, _, length = frame(a, b)
-            s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
-            qx, qy = a[0] + s * t[0], a[1] + s * t[1]
+        for a, b, arc in wall.pieces():
+            if arc is not None:
+                qx, qy = arc.point(arc.nearest(x, y)[0])
+            else:
+                t, _, length = frame(a, b)
+                s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
+                qx, qy = a[0] + s * t[0], a[1] + s * t[1]
             d = np.hypot(x - qx, y - qy)
             closer = d < best
             best = np.where(closer, d, best)

@@ -14,31 +14,30 @@ except ImportError as exc:  # pragma: no cover - the message is the documentatio
                       "(or sphbc[test])") from exc
 
 from ..cases.builtin import build_case
-from ..core.constants import G, RHO0
+from ..core.constants import RHO0
 from ..core.eos import density_array
 from ..geometry.walls import CONCAVE, frame
 from ..core.numerics import NUMERICS
-from ..contract.params import resolve
 from ..contract.registry import boundary_hooks_of
-from ..core.solver import Simulation
 from .couette import COUETTE_TVISC, couette_run
+from .curved import no_crossing_curved, still_water_curved
+from .runs import RELAXED_GUARDS, STILL_WATER_TSTAR, hydrostatic_rms, launch_and_watch
 from .problems import (advance, DX, fluid_fluid_rates, H, nearest_wall_points, _particles,
-                       scheme_under_test, simulation, stage, _start, _state,
+                       scheme_under_test, simulation, stage, _state,
                        supported_kinds, V_REF, wall_forces)
 from .strategies import couette_starts, fluid_states, launches, wall_geometries
 
 # tolerances, stated once (the guide and the report quote them)
-STILL_WATER_TSTAR = 5.0           # run length t* = t sqrt(g/H): 2 t* past the settling damping
 STILL_WATER_RESOLUTIONS = (10, 20)  # H/dx of the still-water cases
 STILL_WATER_RMS = 0.03            # RMS of (p - rho0 g (eta - y)) / (rho0 g H)
 SYMMETRY_STEPS = 20
 SYMMETRY_MIN_STEPS = 10           # a divergence at or before this step fails the symmetry checks
 SYMMETRY_TOL = 1e-9               # in units of dx, sqrt(gH) and rho0
 ROUND_OFF = 1e-10                 # relative, momentum sums and reproduced fields
-RELAXED_GUARDS = {"max_density_change": 1.0, "max_speed_factor": 100.0}
 WALL_VELOCITY_TOL = 0.02          # max |row-mean u - series| / |U| of the Couette start-up
 WALL_VELOCITY_DRAG = 0.5          # the row next to the moving plate: u / U at least this
 WALL_VELOCITY_FEATURES = frozenset({"no-slip", "wall-velocity", "periodic"})
+CURVED_FEATURES = frozenset({"curved-walls"})
 
 
 # ------------------------------------------------------------------ properties
@@ -53,26 +52,6 @@ def no_crossing(sut, data):
     launch_and_watch(sut, geometry, data.draw(launches(geometry), label="launch"))
 
 
-def launch_and_watch(sut, geometry, launch):
-    """The run of :func:`no_crossing` for one launch; AssertionError at the first step that
-    ends with a particle behind a wall, or at a divergence."""
-    sim = simulation(sut, geometry, launch.fluid, RELAXED_GUARDS)
-    v_normal = launch.speed * math.cos(launch.angle)
-    t_end = min(2.0 * (launch.distance + sim.support) / max(v_normal, 1e-9), 8 * DX / V_REF)
-    while sim.t < t_end:
-        reason = advance(sim)
-        assert reason is None, f"run diverged ({reason}) at t = {sim.t:.4g} s: {launch.describe()}"
-        f = sim.fluid
-        behind = geometry.crossed(f.x, f.y)
-        if behind.any():
-            k = int(np.argmax(behind))
-            _, _, dist = nearest_wall_points(f.x[k:k + 1], f.y[k:k + 1], geometry.walls)
-            raise AssertionError(
-                f"particle {int(f.id[k])} is {dist[0] / DX:.3g} dx behind a wall of the "
-                f"{geometry.kind}, at ({f.x[k]:.4g}, {f.y[k]:.4g}) m, after step "
-                f"{sim.step_count} (t = {sim.t:.4g} s): {launch.describe()}")
-
-
 def still_water(sut, data):
     """Still water in a tank of length 2H (case ``hydrostatic`` as it is, velocities
     relaxed while t* < 3) at the fixed resolutions H/dx 10 and 20 keeps hydrostatic
@@ -82,18 +61,7 @@ def still_water(sut, data):
     errors = {}
     for resolution in STILL_WATER_RESOLUTIONS:
         case = build_case("hydrostatic", {"H": H, "tank_length": 2.0 * H})
-        sim = Simulation(case, resolve(NUMERICS, {}), resolution, sut.name, sut.make(),
-                         sut.params)
-        _start(sim)
-        t_end = STILL_WATER_TSTAR * math.sqrt(H / G)
-        while sim.t < t_end:
-            reason = advance(sim)
-            assert reason is None, (f"still water diverged ({reason}) at t = {sim.t:.4g} s "
-                                    f"(H/dx = {resolution})")
-        f = sim.fluid
-        eta = np.mean(f.p / (RHO0 * G) + f.y)
-        errors[resolution] = float(np.sqrt(np.mean(((f.p - RHO0 * G * (eta - f.y))
-                                                    / (RHO0 * G * H)) ** 2)))
+        errors[resolution] = hydrostatic_rms(sut, case, {}, resolution, "still water")
     worst = max(errors.values())
     assert worst <= STILL_WATER_RMS, (
         f"hydrostatic RMS error {100 * worst:.2f} % > {100 * STILL_WATER_RMS:g} % at t* = "
@@ -427,6 +395,8 @@ PROPERTIES = {p.name: p for p in (
     Property("constant_fields", constant_fields, 10, default=False),
     Property("linear_fields", linear_fields, 10, default=False),
     Property("wall_velocity", wall_velocity, 6, needs_features=WALL_VELOCITY_FEATURES),
+    Property("no_crossing_curved", no_crossing_curved, 5, needs_features=CURVED_FEATURES),
+    Property("still_water_curved", still_water_curved, 1, needs_features=CURVED_FEATURES),
 )}
 
 

@@ -118,13 +118,21 @@ def launches(draw, geometry, max_speed=2.0):
     angle = draw(st.floats(-85.0, 85.0)) * math.pi / 180.0
     s, d = draw(particle_blocks())
     s = s - 0.5 * (s.max() + s.min()) if draw(st.booleans()) else s - s.min()
+    return launched(geometry, target, n, t, distance, s, d, speed, angle)
+
+
+def launched(geometry, target, n, t, distance, s, d, speed, angle):
+    """The :class:`Launch` of the block offsets (s along ``t``, d along ``n``) placed
+    ``distance`` off the wall point ``target`` (unit normal ``n`` into the fluid, tangent
+    ``t``), its particles in the fluid and 0.2 dx clear of every wall (hypothesis assumes
+    one is), moving at ``speed`` ``angle`` off -n towards the wall, in still air."""
     x = target[0] + s * t[0] + (distance + d) * n[0]
     y = target[1] + s * t[1] + (distance + d) * n[1]
     _, _, dist = nearest_wall_points(x, y, geometry.walls)
     keep = geometry.contains(x, y) & (dist >= 0.2 * DX)
     assume(keep.any())
     x, y = x[keep], y[keep]
-    vel = speed * (-math.cos(angle) * n + math.sin(angle) * np.array([n[1], -n[0]]))
+    vel = speed * (-math.cos(angle) * np.asarray(n) + math.sin(angle) * np.array([n[1], -n[0]]))
     z = np.zeros(x.size)
     fluid = ParticleSet(x, y, z + vel[0], z + vel[1], z + RHO0, z.copy(),
                         np.full(x.size, RHO0 * DX * DX))
