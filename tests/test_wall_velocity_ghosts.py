@@ -99,7 +99,7 @@ def test_the_ghost_schemes_declare_both_conditions_and_wall_velocity_monaghan_fr
         assert {"no-slip", "free-slip", "wall-velocity", "periodic"} <= schemes[name].features, \
             name
         assert schemes[name].params["slip"].default == "case"
-    assert schemes["monaghan"].features - {"moving-walls"} == {"free-slip"}
+    assert schemes["monaghan"].features - {"moving-walls", "curved-walls"} == {"free-slip"}
 
 
 @pytest.mark.parametrize("case, own", [(lid_case("no-slip"), "no-slip"),
