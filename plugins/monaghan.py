@@ -44,7 +44,7 @@ from numba import njit, prange
 
 from sphbc.core.loads import reference_points
 from sphbc.errors import ConfigError
-from sphbc.geometry import distance_to_walls, frame, nearest_normals, sample_walls
+from sphbc.geometry import distance_to_walls, frame, nearest_normals, piece_foot, sample_walls
 from sphbc.neighbours import CellGrid
 from sphbc.params import Param, takes
 from sphbc.physics import pair_acceleration
@@ -194,12 +194,7 @@ def nearest_arcs(px, py, walls):
     x, y = np.asarray(px, float), np.asarray(py, float)
     for wall in walls:
         for a, b, arc in wall.pieces():
-            if arc is not None:
-                d = arc.nearest(x, y)[2]
-            else:
-                t, _, length = frame(a, b)
-                s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
-                d = np.hypot(x - (a[0] + s * t[0]), y - (a[1] + s * t[1]))
+            d = piece_foot(x, y, a, b, arc)[2]
             for k in np.flatnonzero(d < best - 1e-12):
                 best[k], out[k] = d[k], arc
     return out

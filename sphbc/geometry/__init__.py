@@ -4,6 +4,6 @@ wall-particle lattice some schemes fill the solid with (:mod:`.wall_particles`).
 from .arcs import Arc
 from .walls import (CONCAVE, STRAIGHT, CONVEX, Wall, frame, tank, rectangle, sample_walls,
     segment_stations, unique_points, distance_to_walls, nearest_normals,
-    tank_with_floor_obstacles, inside_polygon, inside_obstacles, cylinder, round_tank)
+    tank_with_floor_obstacles, inside_polygon, inside_obstacles, cylinder, round_tank, piece_foot)
 
-__all__ = ["CONCAVE", "STRAIGHT", "CONVEX", "Wall", "frame", "tank", "rectangle", "sample_walls", "segment_stations", "unique_points", "distance_to_walls", "nearest_normals", "tank_with_floor_obstacles", "inside_polygon", "inside_obstacles", "Arc", "cylinder", "round_tank"]
+__all__ = ["CONCAVE", "STRAIGHT", "CONVEX", "Wall", "frame", "tank", "rectangle", "sample_walls", "segment_stations", "unique_points", "distance_to_walls", "nearest_normals", "tank_with_floor_obstacles", "inside_polygon", "inside_obstacles", "Arc", "cylinder", "round_tank", "piece_foot"]

@@ -273,6 +273,19 @@ def unique_points(x, y, tol):
     return np.sort(first)
 
 
+def piece_foot(x, y, a, b, arc):
+    """(foot x, foot y, distance) of the points (x, y) on one wall piece (a, b, arc)
+    (:meth:`Wall.pieces`): the nearest point of the segment, or of the arc (exactly)."""
+    if arc is not None:
+        s, _, d = arc.nearest(x, y)
+        fx, fy = arc.point(s)
+        return fx, fy, d
+    t, _, length = frame(a, b)
+    s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
+    fx, fy = a[0] + s * t[0], a[1] + s * t[1]
+    return fx, fy, np.hypot(x - fx, y - fy)
+
+
 def distance_to_walls(x, y, walls):
     """Distance [m] from each point to the nearest wall segment (an arc: exactly)."""
     x = np.asarray(x, float)
@@ -280,13 +293,7 @@ def distance_to_walls(x, y, walls):
     best = np.full(x.shape, np.inf)
     for wall in walls:
         for a, b, arc in wall.pieces():
-            if arc is not None:
-                best = np.minimum(best, arc.nearest(x, y)[2].reshape(x.shape))
-                continue
-            t, _, length = frame(a, b)
-            s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
-            d = np.hypot(x - (a[0] + s * t[0]), y - (a[1] + s * t[1]))
-            best = np.minimum(best, d)
+            best = np.minimum(best, piece_foot(x, y, a, b, arc)[2].reshape(x.shape))
     return best
 
 

@@ -9,7 +9,7 @@ from ..cases.case import Case
 from ..core.constants import G, RHO0
 from ..core.eos import density_array
 from ..errors import ConfigError
-from ..geometry.walls import Wall, frame, rectangle, tank
+from ..geometry.walls import Wall, piece_foot, rectangle, tank
 from ..core.neighbours import CellGrid
 from ..core.numerics import NUMERICS
 from ..contract.params import resolve
@@ -169,13 +169,7 @@ def nearest_wall_points(x, y, walls):
     px, py = np.zeros(x.shape), np.zeros(x.shape)
     for wall in walls:
         for a, b, arc in wall.pieces():
-            if arc is not None:
-                qx, qy = arc.point(arc.nearest(x, y)[0])
-            else:
-                t, _, length = frame(a, b)
-                s = np.clip((x - a[0]) * t[0] + (y - a[1]) * t[1], 0.0, length)
-                qx, qy = a[0] + s * t[0], a[1] + s * t[1]
-            d = np.hypot(x - qx, y - qy)
+            qx, qy, d = piece_foot(x, y, a, b, arc)
             closer = d < best
             best = np.where(closer, d, best)
             px = np.where(closer, qx, px)
