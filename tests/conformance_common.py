@@ -123,9 +123,9 @@ FINDINGS = {
         r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
         band(0.0004019, 0.25 * 0.0004019)),  # -+ 25 %
     ("monaghan", "still_water_curved", "default"): Finding(
-        "measured RMS 8.67 % at H/dx 20, 4.47 % at H/dx 30 round the cylinder (> 3 %, t* = "
-        "5): no wall pressure, as in the straight tank",
-        r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(8.67, 0.87)),
+        "measured RMS 4.85 % at H/dx 24 round the cylinder (> 3 %, t* = 5): no wall "
+        "pressure, as in the straight tank",
+        r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(4.85, 0.49)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import sphbc
 from sphbc import testing
-from sphbc.geometry import Wall
+from sphbc.geometry import Wall, cylinder
 
 from conftest import Finding, KnownFinding, known_finding
 from conformance_common import FACTORIES, FINDINGS, cases, kajtar
@@ -434,3 +434,36 @@ def test_pressure_walls_hold_a_skimming_particle(scheme, request):
                       (0.0, 0.01))
     with known_finding(request, finding):
         testing.launch_and_watch(testing.scheme_under_test(FACTORIES[scheme]), geometry, launch)
+
+
+def _pacman(r):
+    """A disk of radius r about the origin less its upper-left quadrant, walked clockwise
+    (fluid outside): a concave corner at the centre, a 270-degree arc."""
+    return Wall([(0.0, 0.0), (0.0, r), (-r, 0.0)], closed=True, name="pacman",
+                arcs=(None, (0.0, 0.0, False), None))
+
+
+@settings(deadline=None, max_examples=30)
+@given(st.floats(0.5, 3.0), st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.booleans())
+def test_kit_obstacle_inside_is_the_exact_circle(r, cx, cy, pacman):
+    """The kit's geometry tells a point inside an obstacle by its exact arcs (the crossing
+    test of ``no_crossing_curved`` reads it): a cylinder and a 270-degree sector against
+    their analytic insides, at points 1e-6 of r or more off the outline."""
+    obstacle = _pacman(r) if pacman else cylinder(0.0, 0.0, r)
+    rng = np.random.default_rng(7)
+    x, y = rng.uniform(-1.5 * r, 1.5 * r, (2, 4000))
+    rr = np.hypot(x, y)
+    inside = rr < r
+    near = np.abs(rr - r) < 1e-6 * r
+    if pacman:
+        quadrant = (x < 0.0) & (y > 0.0)
+        inside &= ~quadrant
+        near |= (rr < r) & ((np.abs(x) < 1e-6 * r) & (y > 0.0) | (np.abs(y) < 1e-6 * r) & (x < 0.0))
+    got = testing.problems._inside_obstacle(x + cx, y + cy, _shifted(obstacle, cx, cy))
+    assert np.array_equal(got[~near], inside[~near])
+
+
+def _shifted(wall, dx, dy):
+    """``wall`` translated by (dx, dy), its arcs' centres with it."""
+    arcs = tuple(None if a is None else (a[0] + dx, a[1] + dy, a[2]) for a in wall.arcs)
+    return Wall(wall.points + [dx, dy], closed=wall.closed, name=wall.name, arcs=arcs)

@@ -14,7 +14,7 @@ from .runs import STILL_WATER_TSTAR, hydrostatic_rms, launch_and_watch
 from .strategies import launched, particle_blocks
 
 CURVED_KINDS = ("cylinder",)
-STILL_WATER_CURVED_RESOLUTIONS = (20, 30)  # H/dx: the cylinder's radius H/6 is 3.3 and 5 dx
+STILL_WATER_CURVED_RESOLUTIONS = (24,)  # H/dx: the cylinder's radius H/6 is 4 dx
 STILL_WATER_CURVED_RMS = 0.03             # as still_water's
 
 
@@ -66,8 +66,8 @@ def no_crossing_curved(sut, data):
 def still_water_curved(sut, data):
     """:func:`still_water` round a cylinder: the ``cylinder-still`` case (H = 0.6 m, tank
     2H, cylinder of radius H/6 at mid-depth, fluid beside it on rings, the case's numerics)
-    at the fixed H/dx 20 and 30: RMS of (p - rho0 g (eta - y)) / (rho0 g H) <= 3 % at
-    t* = 5 at both.  Fixed cases, not drawn."""
+    at the fixed H/dx 24 (a radius of 4 dx): RMS of (p - rho0 g (eta - y)) / (rho0 g H)
+    <= 3 % at t* = 5.  Fixed, not drawn; one resolution, to keep the kit's cost."""
     errors = {}
     for resolution in STILL_WATER_CURVED_RESOLUTIONS:
         case = build_case("cylinder-still", {"H": H, "tank_length": 2.0 * H})

@@ -139,10 +139,26 @@ class Geometry:
 
 
 def _inside_obstacle(x, y, wall):
-    """Inside the closed ``wall``: its outline with each arc drawn as 256 chords."""
-    outline = [np.asarray(a, float)[None, :] if arc is None else arc.polygon(256)[:-1]
-               for a, b, arc in wall.pieces()]
-    return _in_polygon(x, y, np.vstack(outline))
+    """Inside the closed ``wall``, arcs by their exact circles: inside the polygon of its
+    vertices, toggled (even-odd) in each arc's circular segment -- the disk on the arc's
+    side of its chord, which the polygon lacks where the arc bulges out and has where it
+    bows in."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    pieces = wall.pieces()
+    inside = _in_polygon(x, y, np.array([np.asarray(a, float) for a, _, _ in pieces]))
+    for a, b, arc in pieces:
+        if arc is None:
+            continue
+        in_disk = (x - arc.cx) ** 2 + (y - arc.cy) ** 2 < arc.radius ** 2
+        (ax, ay), (bx, by) = np.asarray(a, float), np.asarray(b, float)
+        if math.hypot(bx - ax, by - ay) <= 1e-12 * arc.radius:  # a full circle
+            inside ^= in_disk
+            continue
+        mx, my = (float(v) for v in arc.point(0.5 * arc.length))
+        side = (bx - ax) * (my - ay) - (by - ay) * (mx - ax)
+        inside ^= in_disk & (((bx - ax) * (y - ay) - (by - ay) * (x - ax)) * side > 0.0)
+    return inside
 
 
 def _in_polygon(x, y, pts):
