@@ -19,7 +19,9 @@ break against a cylinder at H/dx 20 and 40, code-to-code), ``cylinder-errors.png
 studies/out/curved.  Besides the case's h = 1.5 dx, adami runs at the core's default 1.3 dx
 (``h-1.3``, at 30 and 60), and on the floor (``floor``, at 60, reported only); mirror with
 its images' tangential velocity reflected across the tangent (``tangent``, at 30 and 60)
-instead of its default zero-stress turn.
+instead of its default zero-stress turn; every scheme's dam break also with the cylinder
+30 mm above the floor (``gap-0.03``), and each diverged dam break traced to the particle that
+stopped it (:mod:`curved_trace`).
 """
 import math
 import sys
@@ -27,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+import curved_trace
 import study_common
 from study_common import refusal, table
 
@@ -41,6 +44,7 @@ VARIANTS = {"adami": [("h-1.3", {"h_over_dx": 1.3}), ("floor", {"position": "flo
 GAPS = [10, 20, 40]  # taylor-couette: the gap over dx; 40 for adami alone
 ARRAY = [30, 40, 60]  # cylinder-array: the cell over dx (>= 27: sphbc.cases.curved_flows)
 DAMBREAK = [20, 40]  # dambreak-cylinder: H/dx
+DAMBREAK_VARIANTS = [("gap-0.03", {"floor_gap": 0.03})]  # 1 and 2 dx under the cylinder
 
 
 def configs(fine=False):
@@ -66,10 +70,13 @@ def configs(fine=False):
                                "out": str(OUT / f"{name}.nc")}))
         for case, prefix, resolutions in (("cylinder-array", "array", ARRAY),
                                           ("dambreak-cylinder", "dambreak", DAMBREAK)):
+            variants = [("", {})] + (DAMBREAK_VARIANTS if prefix == "dambreak" else [])
             for res in resolutions:
-                name = f"{prefix}-{scheme}-{res}"
-                out.append((name, {"case": case, "scheme": scheme, "resolution": res,
-                                   "out": str(OUT / f"{name}.nc")}))
+                for label, extra in variants:
+                    name = f"{prefix}-{scheme}{'-' + label if label else ''}-{res}"
+                    out.append((name, {"case": case, "scheme": scheme, "resolution": res,
+                                       "settings": dict(extra),
+                                       "out": str(OUT / f"{name}.nc")}))
     return out
 
 
@@ -149,14 +156,16 @@ def couette_rows(runs):
             continue
         label, res = _label(name)
         if path is None:
-            rows.append([label, res, "-", "-", "-", "refused: " + refusal(why)])
+            rows.append([label, res, "-", "-", "-", "-", "refused: " + refusal(why)])
             continue
         ds = open_run(path)
-        err = torque = math.nan
+        err = inner = outer = math.nan
         if ds.attrs["status"] == "completed":
-            err, torque = 100 * taylor_couette(ds)[0], taylor_couette_torque(ds)
+            err = 100 * taylor_couette(ds)[0]
+            inner, outer = (taylor_couette_torque(ds, body=b) for b in ("inner", "outer"))
             series.setdefault(label, []).append((res, err))
-        rows.append([label, res, err, torque, int(outside_count(ds).max()), ds.attrs["status"]])
+        rows.append([label, res, err, inner, outer, int(outside_count(ds).max()),
+                     ds.attrs["status"]])
     rows.sort(key=lambda r: (SCHEMES.index(study_common.scheme_of(r[0], SCHEMES)), r[1]))
     return rows, series
 
@@ -167,10 +176,11 @@ def write_couette(runs):
             "taylor-couette (R_i = 0.25 m turning at 1 rad/s, R_o = 1 m, nu = 1, to 3 gap^2 / "
             "nu): over the last five snapshots the fluid binned by radius (bins dx wide), the "
             "largest |mean u_theta - (A r + B / r)| over the bins in % of omega R_i; the "
-            "fluid's torque on the inner cylinder from the pair sums over the exact "
-            "4 pi rho0 nu omega R_o^2 kappa^2 / (1 - kappa^2); particles outside.", ""]
-    text += table(["scheme", "gap/dx", "Linf u_theta %", "torque / exact", "outside",
-                   "status"], rows)
+            "fluid's moment on the inner and on the outer cylinder from the pair sums over "
+            "the exact torque on each, 4 pi rho0 nu omega R_o^2 kappa^2 / (1 - kappa^2) in "
+            "magnitude; particles outside.", ""]
+    text += table(["scheme", "gap/dx", "Linf u_theta %", "inner torque / exact",
+                   "outer torque / exact", "outside", "status"], rows)
     text += ["", "## Observed order of the L-infinity error", ""]
     text += table(["scheme", "gap/dx", "order"], orders(series))
     (FOLDER / "couette.md").write_text("\n".join(text) + "\n")
@@ -215,7 +225,7 @@ def dambreak_measure(ds):
             np.nanmax(p["C180"]) / 1e3, np.nanmax(np.abs(fx)) / 1e3, np.nanmax(np.abs(fy)) / 1e3]
 
 
-def write_flows(runs):
+def write_flows(runs, configs, refresh):
     arr = ["# Periodic cylinder array: drag against Sangani & Acrivos", "",
            "cylinder-array (R = 0.02 m in a 0.1 m periodic cell, body-force driven, Re about "
            "1): over the last fifth of the run, C_D = F_x / (mu U) (U the superficial "
@@ -230,10 +240,18 @@ def write_flows(runs):
            "floor, 6 mm above it, at x = 2.40 m; code-to-code, no reference): peak pressure "
            "[kPa] at the cylinder's upstream probe C0 (and its time [s]), its crest C90 and "
            "its lee C180; the largest |F_x| and |F_y| on it [kN/m]; most particles outside "
-           "a wall; wall time [s].", ""]
+           "a wall; wall time [s].  The gap-0.03 runs have the cylinder 30 mm above the "
+           "floor.", ""]
     dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max |F_x|",
                   "max |F_y|", "outside", "wall s", "status"],
                  flow_rows(runs, "dambreak", dambreak_measure, 6))
+    found = curved_trace.traces(runs, configs, OUT / "dambreak-traces.json", refresh)
+    dam += ["", "## Where the runs that diverge stop", "",
+            "Each diverged run re-run with studies/trace_divergence.py's density trace "
+            f"(threshold {curved_trace.TRACE_THRESHOLD:g}) to its stop: the last traced "
+            "particle, its distance off the cylinder's surface, its height above the floor "
+            "and the gap under the cylinder (in dx), its fluid neighbours within 2h.", ""]
+    dam += table(curved_trace.TRACE_HEADER, curved_trace.trace_rows(found, _label))
     (FOLDER / "dambreak.md").write_text("\n".join(dam) + "\n")
 
 
@@ -319,10 +337,11 @@ def main(argv=None):
                         help="every scheme at H/dx 120 and a gap of 40 dx, not only adami")
     args = parser.parse_args(argv)
     FOLDER.mkdir(exist_ok=True)
-    runs = study_common.study_runs(args, configs(args.tables or args.fine), OUT)
+    todo = configs(args.tables or args.fine)
+    runs = study_common.study_runs(args, todo, OUT)
     write_cylinder(runs)
     write_couette(runs)
-    write_flows(runs)
+    write_flows(runs, todo, not args.tables)
     write_start()
     figure(runs)
     print((FOLDER / "cylinder.md").read_text())

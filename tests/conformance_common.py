@@ -63,6 +63,7 @@ def band(measured, margin):
 # margin (:func:`band`).
 RMS = r"hydrostatic RMS error (\S+) % > 3 %"
 CROSSED = r"^particle \d+ is (\S+) dx behind a wall"
+REFLECTED_CYLINDER = r"^reflected cylinder: after up to 20 steps [a-z]+ differs by (\S+) "
 COUETTE = r"^row-averaged u misses the Couette series by (\S+) % of U > 2 %"
 # dbc and mdbc (its velocity = wall default: DualSPHysics' SlipMode 1) share the wall
 # particles' velocity, so their start-ups are the same to the digits shown
@@ -126,6 +127,17 @@ FINDINGS = {
         "measured RMS 4.85 % at H/dx 24 round the cylinder (> 3 %, t* = 5): no wall "
         "pressure, as in the straight tank",
         r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(4.85, 0.49)),
+    # reflected at a cylinder: the rings behind a full circle start at the wall's first
+    # point (the reflected circle is walked from another one), so with a number of ring
+    # particles that is no multiple of four the reflected lattice is another lattice
+    # (measured: anchoring every full circle's rings at its top makes adami's, dbc's,
+    # mdbc's and marrone's pass, and leaves liu-shao's own ghost rings failing)
+    **{(scheme, "reflection_symmetry_curved", "default"): Finding(
+        f"measured: the reflected cylinder's runs differ by {value:g} sqrt(gH) after 20 "
+        "steps; the wall's rings start at its first point, which the reflection moves",
+        REFLECTED_CYLINDER, band(value, 0.25 * value))
+       for scheme, value in (("adami", 0.00345), ("dbc", 0.00129), ("mdbc", 0.00429),
+                             ("marrone", 0.00327), ("liu-shao", 0.124))},
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "

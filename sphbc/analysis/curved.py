@@ -69,19 +69,23 @@ def taylor_couette(ds, snapshots=5):
     return err, rs, us, exact
 
 
-def taylor_couette_torque(ds, window=0.5):
-    """The fluid's torque on the inner cylinder (``load_mz`` about its centre) averaged
-    over the last ``window`` viscous times gap^2 / nu of the probe samples, over the exact
-    -4 pi rho0 nu omega R_o^2 kappa^2 / (1 - kappa^2), kappa = R_i / R_o (per unit length;
-    Bird, Stewart & Lightfoot)."""
+def taylor_couette_torque(ds, window=0.5, body="inner"):
+    """The fluid's moment on ``body`` ("inner" or "outer": ``load_mz`` about the common
+    centre) averaged over the last ``window`` viscous times gap^2 / nu of the probe
+    samples, over the exact torque on it: -4 pi rho0 nu omega R_o^2 kappa^2 / (1 - kappa^2)
+    on the inner cylinder, kappa = R_i / R_o (per unit length; Bird, Stewart & Lightfoot),
+    its opposite on the outer one.  NaN where the run recorded no load on ``body``."""
     p = json.loads(ds.attrs["case_params"])
     ri, ro, w, nu = p["inner_radius"], p["outer_radius"], p["omega"], p["viscosity"]
     kappa = ri / ro
     exact = -4.0 * math.pi * float(ds.attrs["rho0"]) * nu * w * ro * ro * kappa ** 2 \
         / (1.0 - kappa ** 2)
+    if "load_mz" not in ds or body not in ds["body"].values:
+        return math.nan
     t = ds["probe_time"].values
     sel = t >= t[-1] - window * (ro - ri) ** 2 / nu - 1e-12
-    return float(np.mean(ds["load_mz"].sel(body="inner").values[sel])) / exact
+    sign = 1.0 if body == "inner" else -1.0
+    return float(np.mean(ds["load_mz"].sel(body=body).values[sel])) / (sign * exact)
 
 
 def cylinder_array_drag(ds, window=0.2):

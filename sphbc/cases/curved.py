@@ -116,7 +116,7 @@ def _taylor_couette(p):
                 t_end=p["t_end_viscous"] * gap * gap / nu, g=0.0, U_ref=p["omega"] * ri,
                 L_ref=gap, slip="no-slip", regions=[Region("annulus", c, c, ro, ri)],
                 numerics={"nu": nu, "alpha": 0.0}, dt_out=gap * gap / nu / 20.0,
-                loads=("inner",))
+                loads=("inner", "outer"))
 
 
 CURVED_CASES = {

@@ -20,7 +20,7 @@ from ..geometry.walls import CONCAVE, frame
 from ..core.numerics import NUMERICS
 from ..contract.registry import boundary_hooks_of
 from .couette import COUETTE_TVISC, couette_run
-from .curved import no_crossing_curved, still_water_curved
+from .curved import cylinder_tanks, no_crossing_curved, still_water_curved
 from .runs import RELAXED_GUARDS, STILL_WATER_TSTAR, hydrostatic_rms, launch_and_watch
 from .problems import (advance, DX, fluid_fluid_rates, H, nearest_wall_points, _particles,
                        scheme_under_test, simulation, stage, _state,
@@ -111,7 +111,19 @@ def reflection_symmetry(sut, data):
     same dt in both runs; guards relaxed; if they diverge, at the same step after step 10
     and compared before it) positions, velocities and densities agree to 1e-9 (dx,
     sqrt(gH), rho0)."""
-    geometry = data.draw(wall_geometries(supported_kinds(sut)), label="geometry")
+    _reflected_runs(sut, data, wall_geometries(supported_kinds(sut)))
+
+
+def reflection_symmetry_curved(sut, data):
+    """:func:`reflection_symmetry` in a tank with a submerged cylinder (radius 1.5-4 dx,
+    :func:`sphbc.testing.curved.cylinder_tanks`): the reflected circle is walked from
+    another point, so the scheme's particles on it must not depend on where it starts."""
+    _reflected_runs(sut, data, cylinder_tanks())
+
+
+def _reflected_runs(sut, data, geometries):
+    """The two runs of :func:`reflection_symmetry` in a geometry drawn from ``geometries``."""
+    geometry = data.draw(geometries, label="geometry")
     fluid = data.draw(fluid_states(geometry, min_distance=0.5), label="fluid")
     mirrored = fluid.copy()
     mirrored.x = geometry.length - fluid.x
@@ -397,6 +409,8 @@ PROPERTIES = {p.name: p for p in (
     Property("wall_velocity", wall_velocity, 6, needs_features=WALL_VELOCITY_FEATURES),
     Property("no_crossing_curved", no_crossing_curved, 5, needs_features=CURVED_FEATURES),
     Property("still_water_curved", still_water_curved, 1, needs_features=CURVED_FEATURES),
+    Property("reflection_symmetry_curved", reflection_symmetry_curved, 3,
+             needs_features=CURVED_FEATURES),
 )}
 
 

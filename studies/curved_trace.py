@@ -1,0 +1,71 @@
+"""Where the dam breaks against a cylinder stop: each diverged ``dambreak-*`` run of
+studies/curved.py re-run with :class:`trace_divergence.DensityTrace` to its stop, and the
+particle that stopped it placed against the cylinder and the floor.
+
+The traces are kept in studies/out/curved/dambreak-traces.json, keyed by run name and the
+run's status, so ``--tables`` reads them and a run that stops elsewhere is traced again.
+"""
+import json
+import math
+
+from trace_divergence import DensityTrace
+
+TRACE_THRESHOLD = 0.07  # trace_divergence's default, below the core's 0.10 guard
+
+
+def _trace(config, stop):
+    """The last traced record of ``config``'s run to just past ``stop`` [s], with the
+    particle's clearance from the cylinder and height above the floor in dx."""
+    from sphbc import api
+    trace = DensityTrace(TRACE_THRESHOLD)
+    sim, _ = api.prepare(case=config["case"], scheme=config["scheme"],
+                         resolution=config["resolution"], settings=config.get("settings", {}),
+                         observers=[trace])
+    status = sim.run(stop + 0.01, 0.01)
+    t, pid, change, _, x, y, u, v, _, neighbours = trace.records[-1]
+    cx, cy = sim.case.extra["centre"]
+    clearance = (math.hypot(x - cx, y - cy) - sim.case.extra["radius"]) / sim.dx
+    return {"status": status, "t": t, "id": pid, "change": change, "x": x, "y": y,
+            "speed": math.hypot(u, v), "clearance_dx": clearance, "height_dx": y / sim.dx,
+            "gap_dx": (cy - sim.case.extra["radius"]) / sim.dx, "neighbours": neighbours}
+
+
+def traces(runs, configs, cache, refresh):
+    """{run name: trace} for the diverged ``dambreak-`` runs of ``runs`` ({name: (path,
+    why)}); traced anew where ``refresh`` and the cache lacks the run at its status."""
+    from sphbc.io.runfile import open_run
+    known = json.loads(cache.read_text()) if cache.exists() else {}
+    by_name = dict(configs)
+    out = {}
+    for name, (path, _) in sorted(runs.items()):
+        if path is None or not name.startswith("dambreak-"):
+            continue
+        status = open_run(path).attrs["status"]
+        if not status.startswith("diverged"):
+            continue
+        if known.get(name, {}).get("run_status") != status and refresh:
+            stop = float(status.rsplit("t=", 1)[1])
+            known[name] = {"run_status": status, **_trace(by_name[name], stop)}
+            cache.write_text(json.dumps(known, indent=1, default=float))
+        if known.get(name, {}).get("run_status") == status:
+            out[name] = known[name]
+    return out
+
+
+def trace_rows(found, label_of):
+    """Rows: run, H/dx, traced stop [s], the status's stop [s], particle, rho/rho0 - 1,
+    speed [m/s], x, y [m], clearance from the cylinder, height above the floor and the
+    floor gap [dx], fluid neighbours."""
+    rows = []
+    for name, r in found.items():
+        label, res = label_of(name)
+        rows.append([label, res, r["t"], float(r["run_status"].rsplit("t=", 1)[1]), r["id"],
+                     r["change"], r["speed"], r["x"], r["y"], r["clearance_dx"],
+                     r["height_dx"], r["gap_dx"], r["neighbours"]])
+    return sorted(rows, key=lambda row: (row[0], row[1]))
+
+
+TRACE_HEADER = ["run", "H/dx", "traced stop s", "run's stop s", "particle", "rho/rho0 - 1",
+                "speed m/s", "x m", "y m", "off cylinder dx", "above floor dx", "gap dx",
+                "neighbours"]
+
