@@ -175,7 +175,7 @@ def _fluid_near(px, py, fgrid):
 def station_loads(stations, members, shares, member_start, cx, cy, cnx, cny, ctx, cty, cds,
                   cback, cfwd, ccurv, vx, vy, vu, vv, vrho, vp, vm, fx, fy, fu, fv, frho, fp, fm,
                   fgrid, h, kernel_id, c0, alpha, nu, coef_c2, along_normal, wall_pushes_only,
-                  ramp=1.0, kept=0.0):
+                  ramp=1.0, kept=0.0, central=False):
     """Normal force per unit depth [N/m] that each station in ``stations`` exerts on the
     fluid: its seed repulsion (with the start-up ``ramp``, ``kept`` of :func:`seed_force`)
     plus the momentum-equation pair forces (pressure and viscosity) of its virtual
@@ -206,7 +206,7 @@ def station_loads(stations, members, shares, member_start, cx, cy, cnx, cny, ctx
                 ax, ay, _, _ = pair_acceleration(rx, ry, r2, fu[i] - vu[j], fv[i] - vv[j],
                                                  pi_rho2, frho[i], vrho[j],
                                                  vp[j] / (vrho[j] * vrho[j]), vm[j], h,
-                                                 kernel_id, c0, alpha, nu)
+                                                 kernel_id, c0, alpha, nu, central)
                 load += shares[q] * fm[i] * (ax * cnx[s] + ay * cny[s])
         out[k] = load
     return out
@@ -481,7 +481,7 @@ class LiuShao:
                                   grid.arrays, sim.h, sim.kernel_id, sim.c0, n["alpha"],
                                   n["nu"], self.coef * sim.c0 ** 2, self.direction == "normal",
                                   n["negative_pressure"] == "clip-wall", self.ramp(sim.t),
-                                  self.startup_kept)
+                                  self.startup_kept, n["laminar_form"] == "monaghan-cleary")
             out[k] = float(np.sum(weights * loads / c["ds"][stations]) / np.sum(weights))
         return out
 

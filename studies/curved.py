@@ -19,7 +19,9 @@ break against a cylinder at H/dx 20 and 40, code-to-code), ``cylinder-errors.png
 studies/out/curved.  Besides the case's h = 1.5 dx, adami runs at the core's default 1.3 dx
 (``h-1.3``, at 30 and 60), and on the floor (``floor``, at 60, reported only); mirror with
 its images' tangential velocity reflected across the tangent (``tangent``, at 30 and 60)
-instead of its default zero-stress turn; every scheme's dam break also with the cylinder
+instead of its default zero-stress turn; in Taylor-Couette flow mdbc also with its ghost
+nodes' no-slip velocity (``ghost``), adami and marrone with the laminar term's central form
+(``central``); every scheme's dam break also with the cylinder
 30 mm above the floor (``gap-0.03``), and each diverged dam break traced to the particle that
 stopped it (:mod:`curved_trace`).
 """
@@ -42,6 +44,9 @@ FINE = ["adami"]  # the schemes run at 120 without --fine (about 17 min a run on
 VARIANTS = {"adami": [("h-1.3", {"h_over_dx": 1.3}), ("floor", {"position": "floor"})],
             "mirror": [("tangent", {"scheme.arc_slip": "tangent"})]}
 GAPS = [10, 20, 40]  # taylor-couette: the gap over dx; 40 for adami alone
+COUETTE_VARIANTS = {"mdbc": [("ghost", {"scheme.velocity": "ghost"})],  # no-slip at the node
+                    "adami": [("central", {"laminar_form": "monaghan-cleary"})],
+                    "marrone": [("central", {"laminar_form": "monaghan-cleary"})]}
 ARRAY = [30, 40, 60]  # cylinder-array: the cell over dx (>= 27: sphbc.cases.curved_flows)
 DAMBREAK = [20, 40]  # dambreak-cylinder: H/dx
 DAMBREAK_VARIANTS = [("gap-0.03", {"floor_gap": 0.03})]  # 1 and 2 dx under the cylinder
@@ -65,9 +70,11 @@ def configs(fine=False):
         for gap in GAPS:
             if gap == GAPS[-1] and not (fine or scheme in FINE):
                 continue
-            name = f"couette-{scheme}-{gap}"
-            out.append((name, {"case": "taylor-couette", "scheme": scheme, "resolution": gap,
-                               "out": str(OUT / f"{name}.nc")}))
+            for label, extra in [("", {})] + COUETTE_VARIANTS.get(scheme, []):
+                name = f"couette-{scheme}{'-' + label if label else ''}-{gap}"
+                out.append((name, {"case": "taylor-couette", "scheme": scheme,
+                                   "resolution": gap, "settings": dict(extra),
+                                   "out": str(OUT / f"{name}.nc")}))
         for case, prefix, resolutions in (("cylinder-array", "array", ARRAY),
                                           ("dambreak-cylinder", "dambreak", DAMBREAK)):
             variants = [("", {})] + (DAMBREAK_VARIANTS if prefix == "dambreak" else [])
@@ -252,6 +259,11 @@ def write_flows(runs, configs, refresh):
             "particle, its distance off the cylinder's surface, its height above the floor "
             "and the gap under the cylinder (in dx), its fluid neighbours within 2h.", ""]
     dam += table(curved_trace.TRACE_HEADER, curved_trace.trace_rows(found, _label))
+    dam += ["", "## Particles outside a wall", "",
+            "Each run's fluid particles that are below the floor, beyond a side wall or inside "
+            "the cylinder in any snapshot: how many, the deepest [dx], the walls, the "
+            "snapshots with any, and how many are still outside at the last snapshot.", ""]
+    dam += table(curved_trace.EXCURSION_HEADER, curved_trace.excursion_rows(runs, _label))
     (FOLDER / "dambreak.md").write_text("\n".join(dam) + "\n")
 
 

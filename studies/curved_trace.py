@@ -8,6 +8,8 @@ run's status, so ``--tables`` reads them and a run that stops elsewhere is trace
 import json
 import math
 
+import numpy as np
+
 from trace_divergence import DensityTrace
 
 TRACE_THRESHOLD = 0.07  # trace_divergence's default, below the core's 0.10 guard
@@ -69,3 +71,46 @@ TRACE_HEADER = ["run", "H/dx", "traced stop s", "run's stop s", "particle", "rho
                 "speed m/s", "x m", "y m", "off cylinder dx", "above floor dx", "gap dx",
                 "neighbours"]
 
+
+
+def excursions(ds):
+    """The particles of a dam-break run that are outside the tank or inside the cylinder in
+    any snapshot: (count, deepest [dx], the walls crossed, snapshots with any, how many
+    are still outside at the last snapshot)."""
+    x, y = ds["x"].values, ds["y"].values
+    dx, L = float(ds.attrs["dx"]), float(ds.attrs["tank_length"])
+    p = json.loads(ds.attrs["case_params"])
+    R, cx, cy = p["cylinder_radius"], p["cylinder_x"], p["cylinder_radius"] + p["floor_gap"]
+    depth = {"floor": -y, "left wall": -x, "right wall": x - L,
+             "cylinder": R - np.hypot(x - cx, y - cy)}
+    out = np.zeros(x.shape, bool)
+    walls = []
+    deepest = 0.0
+    for name, d in depth.items():
+        d = np.where(np.isfinite(d), d, -np.inf)
+        if (d > 0).any():
+            walls.append(name)
+            deepest = max(deepest, float(d.max()) / dx)
+            out |= d > 0
+    ids = np.flatnonzero(out.any(axis=0))
+    last = np.flatnonzero(np.isfinite(x).all(axis=1))[-1]
+    return (int(ids.size), deepest, ", ".join(walls) or "-", int(out.any(axis=1).sum()),
+            int(out[last].sum()))
+
+
+def excursion_rows(runs, label_of):
+    """Rows: run, H/dx, particles ever outside, deepest [dx], walls crossed, snapshots with
+    any, outside at the end, for the ``dambreak-`` runs with any."""
+    from sphbc.io.runfile import open_run
+    rows = []
+    for name, (path, _) in sorted(runs.items()):
+        if path is None or not name.startswith("dambreak-"):
+            continue
+        count, deepest, walls, snaps, end = excursions(open_run(path))
+        if count:
+            rows.append([*label_of(name), count, deepest, walls, snaps, end])
+    return sorted(rows, key=lambda row: (row[0], row[1]))
+
+
+EXCURSION_HEADER = ["run", "H/dx", "particles", "deepest dx", "walls", "snapshots",
+                    "outside at the end"]

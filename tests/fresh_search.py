@@ -17,12 +17,12 @@ def checked_rates(calls):
                 vuc, vvc, vrho, vp, vm, vorder, vstart, vindex, *rest):
         inner(x, y, u, v, rho, p, m, order, start, index, tstart, tentry, vx, vy, vu, vv, vuc,
               vvc, vrho, vp, vm, vorder, vstart, vindex, *rest)
-        *params, drho, ax, ay, _, nu_virtual = rest
+        *params, drho, ax, ay, _, nu_virtual, central = rest
         ref = [np.empty(x.size) for _ in range(3)]
         h = params[0]
         fluid_rates(x, y, u, v, rho, p, m, CellGrid(x, y, SUPPORT * h).arrays, vx, vy, vu, vv,
                     vuc, vvc, vrho, vp, vm, CellGrid(vx, vy, SUPPORT * h).arrays, *params, *ref,
-                    nu_virtual)
+                    nu_virtual, central)
         for got, want in zip((drho, ax, ay), ref):  # a floor for a field at rest (~1e-14)
             np.testing.assert_allclose(got, want, rtol=0,
                                        atol=1e-10 * np.abs(want).max() + 1e-11)

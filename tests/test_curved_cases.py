@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from sphbc import api
-from sphbc.analysis.curved import cylinder_array_drag, sangani_acrivos
+from sphbc.analysis.curved import cylinder_array_drag, sangani_acrivos, taylor_couette_torque
 from sphbc.cases import build_case
 from sphbc.cases.builtin import DAMBREAK
 from sphbc.cases.casefile import parse_case
@@ -188,3 +188,21 @@ def test_adami_drag_of_the_cylinder_array_meets_sangani_and_acrivos(tmp_path):
     out = cylinder_array_drag(ds, window=0.1)
     assert out["K"] == pytest.approx(out["reference"], rel=0.02)
     assert out["balance"] == pytest.approx(1.0, abs=0.02)
+
+
+def test_the_torques_are_read_against_the_exact_one_on_each_cylinder():
+    """taylor_couette_torque: a hand-made run whose inner load is the exact torque and whose
+    outer load is its opposite over the averaging window (earlier samples off) reads 1 on
+    both; a run with no outer load reads NaN there."""
+    p = {"inner_radius": 0.25, "outer_radius": 1.0, "omega": 1.0, "viscosity": 1.0}
+    kappa = 0.25
+    exact = -4 * math.pi * RHO0 * kappa ** 2 / (1 - kappa ** 2)
+    t = np.linspace(0.0, 1.6875, 28)  # 3 gap^2 / nu
+    inner = np.where(t >= t[-1] - 0.5 * 0.75 ** 2, exact, 5 * exact)
+    mz = np.stack([inner, -inner], axis=1)
+    ds = xr.Dataset({"load_mz": (("probe_time", "body"), mz)},
+                    coords={"probe_time": t, "body": ["inner", "outer"]},
+                    attrs={"case_params": json.dumps(p), "rho0": RHO0})
+    assert taylor_couette_torque(ds) == pytest.approx(1.0, rel=1e-12)
+    assert taylor_couette_torque(ds, body="outer") == pytest.approx(1.0, rel=1e-12)
+    assert math.isnan(taylor_couette_torque(ds.sel(body=["inner"]), body="outer"))

@@ -93,7 +93,8 @@ def virtual_part(sim, f, vs, fp, vp, pl):
                            sim.kernel_id, sim.c0, sim.rho0, hydrostatic_g(sim), n["alpha"],
                            n["alpha"] * vs.alpha_factor, n["nu"], n["delta"],
                            n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall",
-                           drho, ax, ay, work, n["nu"] * vs.nu_factor)
+                           drho, ax, ay, work, n["nu"] * vs.nu_factor,
+                           n["laminar_form"] == "monaghan-cleary")
         return ax, ay
 
     ax, ay = accelerations(pl.vstart)
@@ -135,6 +136,8 @@ IDENTITY_RUNS = {
     "block-adami": ("block", "adami", {}, ("obstacle", "tank"), 0.05),
     "poiseuille-adami": ("poiseuille", "adami", {}, ("bottom plate", "top plate"), 0.1, 20),
     "poiseuille-mirror": ("poiseuille", "mirror", {}, ("bottom plate", "top plate"), 0.1, 20),
+    "poiseuille-adami-central": ("poiseuille", "adami", {"laminar_form": "monaghan-cleary"},
+                                 ("bottom plate", "top plate"), 0.1, 20),
 }
 
 

@@ -32,7 +32,7 @@ def still_column(nx, ny):
 
 
 def rates(x, y, u, v, rho, p, m, h, kernel_id=WENDLAND, alpha=0.0, nu=0.0, delta=0.0,
-          delta_hydrostatic=False, c0=C0, g=G):
+          delta_hydrostatic=False, c0=C0, g=G, central=False):
     """Call fluid_rates with fluid neighbours only (an empty virtual set)."""
     n = x.size
     drho, ax, ay = np.empty(n), np.empty(n), np.empty(n)
@@ -40,7 +40,7 @@ def rates(x, y, u, v, rho, p, m, h, kernel_id=WENDLAND, alpha=0.0, nu=0.0, delta
                 EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY, EMPTY,
                 CellGrid(EMPTY, EMPTY, SUPPORT * h).arrays,
                 h, kernel_id, c0, RHO0, g, alpha, alpha, nu, delta, delta_hydrostatic, True,
-                drho, ax, ay)
+                drho, ax, ay, -1.0, central)
     return drho, ax, ay
 
 
@@ -102,12 +102,39 @@ def test_angular_momentum_conserved_without_laminar_viscosity(fluid, kernel_id, 
     assert abs(torque.sum()) / scale < 1e-10
 
 
+@given(fluid=random_fluid(), kernel_id=kernels, nu=st.floats(1e-6, 1e-2))
+def test_central_laminar_term_conserves_angular_momentum(fluid, kernel_id, nu):
+    """The monaghan-cleary laminar term acts along r_ij: no net torque; Lo & Shao's, along
+    v_ij, leaves one (the same fluid, measured: far above round-off)."""
+    x, y, u, v, rho, _, m, h = fluid
+    p = np.zeros_like(x)
+    for central in (True, False):
+        _, ax, ay = rates(x, y, u, v, rho, p, m, h, kernel_id, nu=nu, central=central)
+        torque = np.sum(m * (x * ay - y * ax))
+        scale = np.sum(m * np.hypot(x, y) * np.hypot(ax, ay))
+        assert (abs(torque) / scale < 1e-10) == central
+
+
+@given(fluid=random_fluid(), kernel_id=kernels, omega=st.floats(-10.0, 10.0),
+       cx=st.floats(-1.0, 1.0), cy=st.floats(-1.0, 1.0))
+def test_central_laminar_term_leaves_rigid_rotation_alone(fluid, kernel_id, omega, cx, cy):
+    """In rigid rotation about any point v_ij . r_ij = 0 for every pair, so the central term
+    exerts no force at all (to round-off of the velocities)."""
+    x, y, _, _, rho, _, m, h = fluid
+    u, v = -omega * (y - cy), omega * (x - cx)
+    _, ax, ay = rates(x, y, u, v, rho, np.zeros_like(x), m, h, kernel_id, nu=1e-2,
+                      central=True)
+    scale = 1e-2 * abs(omega) * np.sum(m) / (h * h) + 1e-300  # nu |grad v| / h per unit mass
+    assert np.abs(np.hypot(ax, ay)).max() < 1e-9 * scale
+
+
 @given(fluid=random_fluid(), kernel_id=kernels, alpha=st.floats(0.0, 2.0),
-       nu=st.floats(0.0, 1e-2))
-def test_viscous_terms_dissipate_kinetic_energy(fluid, kernel_id, alpha, nu):
+       nu=st.floats(0.0, 1e-2), central=st.booleans())
+def test_viscous_terms_dissipate_kinetic_energy(fluid, kernel_id, alpha, nu, central):
     """With p = 0 only viscosity acts: sum_i m_i v_i . a_i <= 0."""
     x, y, u, v, rho, _, m, h = fluid
-    _, ax, ay = rates(x, y, u, v, rho, np.zeros_like(x), m, h, kernel_id, alpha=alpha, nu=nu)
+    _, ax, ay = rates(x, y, u, v, rho, np.zeros_like(x), m, h, kernel_id, alpha=alpha, nu=nu,
+                      central=central)
     power = np.sum(m * (u * ax + v * ay))
     scale = np.sum(m * np.hypot(u, v) * np.hypot(ax, ay)) + 1e-300
     assert power <= 1e-12 * scale
@@ -195,7 +222,7 @@ def test_hydrostatic_correction_of_density_diffusion():
 
 
 def all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, hydro,
-                    wall_pushes_only):
+                    wall_pushes_only, central=False):
     """The module docstring's sums over every pair (no neighbour search), in numpy."""
     from sphbc.kernels import kernel_dw
     x, y, u, v, rho, p, m = fl
@@ -222,9 +249,14 @@ def all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, hydro
                 visc = (-a * C0 * h * vr / (r2 + eps) / (0.5 * (rho[i] + srho[j]))
                         if a > 0 and vr < 0 else 0.0)
                 coef = sm[j] * (pi + sp[j] / srho[j] ** 2 + visc)
-                lam = sm[j] * 4 * nu * (rx * gx + ry * gy) / ((rho[i] + srho[j]) * (r2 + eps))
-                ax[i] += -coef * gx + lam * uij
-                ay[i] += -coef * gy + lam * vij
+                if central:  # Monaghan 2005's form, along r_ij
+                    lam = sm[j] * 16 * nu * vr / ((rho[i] + srho[j]) * (r2 + eps))
+                    ax[i] += -coef * gx + lam * gx
+                    ay[i] += -coef * gy + lam * gy
+                else:
+                    lam = sm[j] * 4 * nu * (rx * gx + ry * gy) / ((rho[i] + srho[j]) * (r2 + eps))
+                    ax[i] += -coef * gx + lam * uij
+                    ay[i] += -coef * gy + lam * vij
                 drho[i] += sm[j] * ((u[i] - suc[j]) * gx + (v[i] - svc[j]) * gy)
                 if fluid:
                     drho[i] -= (delta * h * C0 * 2 * (srho[j] - rho[i] - hydro * (y[i] - sy[j]))
@@ -235,9 +267,10 @@ def all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, hydro
 @given(fluid=random_fluid(), kernel_id=kernels, alpha=st.floats(0.0, 2.0),
        virtual_alpha=st.floats(0.0, 2.0), nu=st.sampled_from([0.0, 1e-3]),
        delta=st.sampled_from([0.0, 0.1]), hydrostatic=st.booleans(),
-       wall_pushes_only=st.booleans(), n_virtual=st.integers(0, 40), seed=st.integers(0, 2 ** 31))
+       wall_pushes_only=st.booleans(), n_virtual=st.integers(0, 40), seed=st.integers(0, 2 ** 31),
+       central=st.booleans())
 def test_rates_equal_all_pairs_sums(fluid, kernel_id, alpha, virtual_alpha, nu, delta,
-                                    hydrostatic, wall_pushes_only, n_virtual, seed):
+                                    hydrostatic, wall_pushes_only, n_virtual, seed, central):
     """The cell-list sums, fluid and virtual neighbours both, equal the formulas summed over
     every pair: no neighbour missed, none counted twice, each term as documented."""
     x, y, u, v, rho, p, m, h = fluid
@@ -249,10 +282,10 @@ def test_rates_equal_all_pairs_sums(fluid, kernel_id, alpha, virtual_alpha, nu, 
     fluid_rates(x, y, u, v, rho, p, m, CellGrid(x, y, SUPPORT * h).arrays,
                 vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, CellGrid(vx, vy, SUPPORT * h).arrays,
                 h, kernel_id, C0, RHO0, G, alpha, virtual_alpha, nu, delta, hydrostatic,
-                wall_pushes_only, drho, ax, ay)
+                wall_pushes_only, drho, ax, ay, -1.0, central)
     want = all_pairs_rates((x, y, u, v, rho, p, m), (vx, vy, vu, vv, vuc, vvc, vrho, vp, vm),
                            h, kernel_id, alpha, virtual_alpha, nu, delta, hydro,
-                           wall_pushes_only)
+                           wall_pushes_only, central)
     for got, ref in zip((drho, ax, ay), want):
         scale = np.abs(ref).max() + 1e-300
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * scale)

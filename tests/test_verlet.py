@@ -16,7 +16,8 @@ from sphbc.physics import fluid_rates_listed
 from sphbc.verlet import PairLists
 
 
-def listed(pl, fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, dh, wall_pushes_only):
+def listed(pl, fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, dh, wall_pushes_only,
+           central=False):
     x, y, u, v, rho, p, m = fl
     vx, vy, vu, vv, vuc, vvc, vrho, vp, vm = vs
     pl.update(x, y, vx, vy)
@@ -25,7 +26,7 @@ def listed(pl, fl, vs, h, kernel_id, alpha, alpha_virtual, nu, delta, dh, wall_p
     fluid_rates_listed(x, y, u, v, rho, p, m, pl.order, pl.start, pl.index, pl.tstart,
                        pl.tentry, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, pl.vorder, pl.vstart,
                        pl.vindex, h, kernel_id, C0, RHO0, G, alpha, alpha_virtual, nu, delta,
-                       dh, wall_pushes_only, drho, ax, ay, pl.work(vx.size))
+                       dh, wall_pushes_only, drho, ax, ay, pl.work(vx.size), -1.0, central)
     return drho, ax, ay
 
 
@@ -39,9 +40,11 @@ def unit_steps(rng, n, length):
 @given(fluid=random_fluid(), kernel_id=kernels, alpha=st.floats(0.0, 2.0),
        nu=st.sampled_from([0.0, 1e-3]), delta=st.sampled_from([0.0, 0.1]), dh=st.booleans(),
        wall_pushes_only=st.booleans(), n_virtual=st.integers(0, 40),
-       skin_h=st.floats(0.05, 1.0), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 31))
+       skin_h=st.floats(0.05, 1.0), share=st.floats(0.0, 1.0), seed=st.integers(0, 2 ** 31),
+       central=st.booleans())
 def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, dh,
-                                            wall_pushes_only, n_virtual, skin_h, share, seed):
+                                            wall_pushes_only, n_virtual, skin_h, share, seed,
+                                            central):
     """Lists built, then every fluid particle moved by up to half the skin and every virtual
     one by up to what is left of it: the lists are kept (no rebuild) and the sums equal the
     formulas over every pair at the new positions, to round-off."""
@@ -60,11 +63,12 @@ def test_kept_lists_give_the_all_pairs_sums(fluid, kernel_id, alpha, nu, delta, 
     vx2, vy2 = vx + vdx, vy + vdy
     fl = (x2, y2, u, v, rho, p, m)
     vs = (vx2, vy2, vu, vv, vuc, vvc, vrho, vp, vm)
-    got = listed(pl, fl, vs, h, kernel_id, alpha, alpha, nu, delta, dh, wall_pushes_only)
+    got = listed(pl, fl, vs, h, kernel_id, alpha, alpha, nu, delta, dh, wall_pushes_only,
+                 central)
     assert (pl.rebuilds, pl.virtual_rebuilds) == (1, 1), "a valid list was rebuilt"
     hydro = RHO0 * G / C0 ** 2 if dh else 0.0
     want = all_pairs_rates(fl, vs, h, kernel_id, alpha, alpha, nu, delta, hydro,
-                           wall_pushes_only)
+                           wall_pushes_only, central)
     for g_, w in zip(got, want):
         np.testing.assert_allclose(g_, w, rtol=0, atol=1e-10 * (np.abs(w).max() + 1e-300))
 

@@ -19,7 +19,7 @@ a_ij is split as the momentum sum writes it (docs/physics.md, "Momentum"):
   negative-pressure policy and, under ``clip-wall``, p_i too (the core's
   :meth:`sphbc.core.solver.Simulation.evaluate_rates`);
 * viscous: the artificial viscosity Pi_ij (Monaghan 1992; alpha times the set's
-  ``alpha_factor``) and the laminar term (Lo & Shao 2002; nu times its ``nu_factor``).
+  ``alpha_factor``) and the laminar term (its ``laminar_form``; nu times its ``nu_factor``).
 
 Each pair's parts are computed by the sum's own pair function (:func:`sphbc.core.physics.
 _sum_listed` over that one list entry, once with the pressures and no viscosity, once with
@@ -62,7 +62,7 @@ PARTS = ("fx_pressure", "fy_pressure", "fx_viscous", "fy_viscous", "mz")
 
 @njit(cache=True)
 def _pair_loads(fs, vs, vs0, order, n_real, start, index, body, clip_own, h, kernel_id, c0,
-                alpha, nu, cx, cy, out):
+                alpha, nu, central, cx, cy, out):
     """Add each fluid-virtual pair's reaction to ``out[body]`` (rows of PARTS): ``fs``,
     ``vs`` the gathered fluid and virtual sets (:func:`sphbc.core.physics._gather`), ``vs0``
     the virtual set with p / rho^2 = 0, ``body`` the body of each gathered virtual
@@ -80,7 +80,7 @@ def _pair_loads(fs, vs, vs0, order, n_real, start, index, body, clip_own, h, ker
             _, pax, pay = _sum_listed(0, row, pi_rho2, vs, one, index, False, h, kernel_id, c0,
                                       0.0, 0.0, 0.0, 0.0)
             _, vax, vay = _sum_listed(0, row, 0.0, vs0, one, index, False, h, kernel_id, c0,
-                                      alpha, nu, 0.0, 0.0)
+                                      alpha, nu, 0.0, 0.0, central)
             s = index[e]
             b = body[s]
             fpx, fpy, fvx, fvy = -mi * pax, -mi * pay, -mi * vax, -mi * vay
@@ -138,7 +138,8 @@ def wall_loads(sim, f, vs, fp, vp, pl):
     body = bodies(sim, vs)[pl.vorder]
     _pair_loads(fs, vg, vg0, pl.order, sim.fluid.n, pl.vstart, pl.vindex, body,
                 n["negative_pressure"] == "clip-wall", sim.h, sim.kernel_id, sim.c0,
-                n["alpha"] * vs.alpha_factor, n["nu"] * vs.nu_factor, cx, cy, out)
+                n["alpha"] * vs.alpha_factor, n["nu"] * vs.nu_factor,
+                n["laminar_form"] == "monaghan-cleary", cx, cy, out)
     return out
 
 

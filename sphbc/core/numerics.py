@@ -19,7 +19,12 @@ NUMERICS = {
                       "V_j grad W (sphbc.core.shifting); for flows without a free surface",
                       low=0.0, high=10.0),
     "alpha": Param(0.02, "Monaghan artificial viscosity coefficient", low=0.0, high=2.0),
-    "nu": Param(0.0, "laminar kinematic viscosity [m^2/s] (Lo & Shao 2002 form)", low=0.0),
+    "nu": Param(0.0, "laminar kinematic viscosity [m^2/s]", low=0.0),
+    "laminar_form": Param("lo-shao", "the laminar term: lo-shao (Lo & Shao 2002: along v_ij; "
+                          "its stress is mu grad v, so a wall the fluid turns round feels "
+                          "a moment other than the torque); monaghan-cleary (Monaghan 2005, "
+                          "Cleary 1998: along r_ij, its stress mu (grad v + grad v^T), "
+                          "angular momentum conserved)", choices=("lo-shao", "monaghan-cleary")),
     "delta": Param(0.1, "delta-SPH density diffusion coefficient (0: off)", low=0.0, high=1.0),
     "delta_hydrostatic": Param(True, "remove the hydrostatic part from the delta-SPH term "
                                "(Fourtakas et al. 2019)"),

@@ -11,7 +11,10 @@ r_ij = r_i - r_j, grad_i W_ij = W'(r) r_ij / r and V_j = m_j / rho_j:
 * artificial viscosity (Monaghan 1992): Pi_ij = -alpha c0 mu_ij / rho_bar when
   v_ij . r_ij < 0, mu_ij = h v_ij . r_ij / (r^2 + 0.01 h^2);
 * laminar viscosity (Lo & Shao 2002): sum_j m_j 4 nu (r_ij . grad_i W_ij) v_ij /
-  ((rho_i + rho_j)(r^2 + 0.01 h^2));
+  ((rho_i + rho_j)(r^2 + 0.01 h^2)); or, with ``central`` (numerics ``laminar_form =
+  monaghan-cleary``; Monaghan 2005, Rep. Prog. Phys. 68:1703, sec. 6.2; Cleary 1998), the
+  central form sum_j m_j 16 nu (v_ij . r_ij) grad_i W_ij / ((rho_i + rho_j)(r^2 + 0.01 h^2))
+  (16 = 2 (d + 2) x 2 in 2-D): along r_ij, so it conserves angular momentum;
 * delta-SPH density diffusion (Molteni & Colagrossi 2009), fluid-fluid pairs only:
   D_i = delta h c0 sum_j 2 (rho_j - rho_i - rho^H_ji) (r_ji . grad_i W_ij) / r^2 V_j,
   where, with ``delta_hydrostatic``, rho^H_ji = rho0 g (y_i - y_j) / c0^2 removes the
@@ -46,10 +49,11 @@ from .neighbours import row_runs
 
 @njit(cache=True, inline="always")
 def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, pj_rho2, m_j, h, kernel_id,
-                      c0, alpha, nu):
+                      c0, alpha, nu, central=False):
     """Momentum-equation acceleration of particle i due to neighbour j (pressure, artificial
     and laminar viscosity) and grad_i W_ij: (ax, ay, gx, gy); r_ij = (rx, ry), v_ij = (uij, vij),
-    ``pi_rho2`` = p_i / rho_i^2, ``pj_rho2`` = p_j / rho_j^2."""
+    ``pi_rho2`` = p_i / rho_i^2, ``pj_rho2`` = p_j / rho_j^2; ``central``: the laminar
+    term's central form."""
     eps = 0.01 * h * h
     r = np.sqrt(r2)
     dw = kernel_dw(r, h, kernel_id)
@@ -62,7 +66,11 @@ def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, pj_rho2, m_j,
     coef = m_j * (pi_rho2 + pj_rho2 + visc)
     ax = -coef * gx
     ay = -coef * gy
-    if nu > 0.0:
+    if nu > 0.0 and central:
+        lam = m_j * 16.0 * nu * vr / ((rho_i + rho_j) * (r2 + eps))
+        ax += lam * gx
+        ay += lam * gy
+    elif nu > 0.0:
         lam = m_j * 4.0 * nu * (rx * gx + ry * gy) / ((rho_i + rho_j) * (r2 + eps))
         ax += lam * uij
         ay += lam * vij
@@ -71,7 +79,7 @@ def pair_acceleration(rx, ry, r2, uij, vij, pi_rho2, rho_i, rho_j, pj_rho2, m_j,
 
 @njit(cache=True, inline="always")
 def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp_rho2, sm, grid,
-              same_set, h, kernel_id, c0, alpha, nu, delta, hydro):
+              same_set, h, kernel_id, c0, alpha, nu, delta, hydro, central):
     """Contributions to (drho_i, ax_i, ay_i) of the source set binned in ``grid``; the
     source arrays are in the grid's cell order (``_in_cell_order``; ``sp_rho2``: p / rho^2),
     so source s is particle order[s]."""
@@ -94,7 +102,7 @@ def _sum_over(i, x, y, u, v, rho, pi_rho2, sx, sy, su, sv, suc, svc, srho, sp_rh
                 continue
             ax_ij, ay_ij, gx, gy = pair_acceleration(
                 rx, ry, r2, u[i] - su[s], v[i] - sv[s], pi_rho2, rho[i], srho[s], sp_rho2[s],
-                sm[s], h, kernel_id, c0, alpha, nu)
+                sm[s], h, kernel_id, c0, alpha, nu, central)
             dr += sm[s] * ((u[i] - suc[s]) * gx + (v[i] - svc[s]) * gy)
             fx += ax_ij
             fy += ay_ij
@@ -128,7 +136,7 @@ def _in_cell_order(order, x, y, u, v, uc, vc, rho, p, m):
 @njit(cache=True, parallel=True)
 def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vgrid,
                 h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta, delta_hydrostatic,
-                wall_pushes_only, drho, ax, ay, nu_virtual=-1.0):
+                wall_pushes_only, drho, ax, ay, nu_virtual=-1.0, central=False):
     """Fill drho, ax, ay (arrays of the fluid's length) with the sums above: the plain
     cell-scan reference (module docstring).  Each source set is first copied into its cell
     order, so that a row of three cells is read as one contiguous run; the neighbours are
@@ -141,6 +149,7 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
     never pulls the fluid towards it.
     ``nu_virtual``: the laminar viscosity of the fluid-virtual pairs (< 0: ``nu``; 0: no
     viscous fluid-wall interaction, a free-slip wall's).
+    ``central``: the laminar term's central form (module docstring).
     """
     nu_v = nu * 1.0 if nu_virtual < 0.0 else nu_virtual * 1.0
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
@@ -153,10 +162,10 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
         pv_rho2 = max(pi_rho2, 0.0) if wall_pushes_only else pi_rho2
         d1, fx1, fy1 = _sum_over(i, x, y, u, v, rho, pi_rho2, fs[0], fs[1], fs[2], fs[3], fs[4],
                                  fs[5], fs[6], fs[7], fs[8], fgrid, True, h, kernel_id, c0,
-                                 alpha, nu, delta, hydro)
+                                 alpha, nu, delta, hydro, central)
         d2, fx2, fy2 = _sum_over(i, x, y, u, v, rho, pv_rho2, vs[0], vs[1], vs[2], vs[3], vs[4],
                                  vs[5], vs[6], vs[7], vs[8], vgrid, False, h, kernel_id, c0,
-                                 alpha_virtual, nu_v, delta, hydro)
+                                 alpha_virtual, nu_v, delta, hydro, central)
         drho[i] = d1 + d2
         ax[i] = fx1 + fx2
         ay[i] = fy1 + fy2
@@ -184,7 +193,7 @@ def _gather(order, x, y, u, v, uc, vc, rho, p, m, out):
 
 @njit(cache=True, inline="always")
 def _sum_listed(k, fs, pi_rho2, ss, start, index, same_set, h, kernel_id, c0, alpha, nu, delta,
-                hydro):
+                hydro, central=False):
     """The terms of :func:`pair_acceleration` and the continuity and delta-SPH sums for
     fluid particle ``k`` of the list's cell order (its fields ``fs[k]``), over its list
     entries into the gathered source set ``ss``.  Written with F = W'(r) / r, so that
@@ -213,7 +222,11 @@ def _sum_listed(k, fs, pi_rho2, ss, start, index, same_set, h, kernel_id, c0, al
         coef *= ss[s, 8] * f
         fx -= coef * rx
         fy -= coef * ry
-        if nu > 0.0:
+        if nu > 0.0 and central:
+            lam = ss[s, 8] * 16.0 * nu * f * vr / ((rhoi + ss[s, 6]) * (r2 + eps))
+            fx += lam * rx
+            fy += lam * ry
+        elif nu > 0.0:
             lam = ss[s, 8] * 4.0 * nu * f * r2 / ((rhoi + ss[s, 6]) * (r2 + eps))
             fx += lam * uij
             fy += lam * vij
@@ -225,7 +238,7 @@ def _sum_listed(k, fs, pi_rho2, ss, start, index, same_set, h, kernel_id, c0, al
 
 @njit(cache=True, inline="always")
 def _pair_terms(rx, ry, r2, f, uij, vij, pi_rho2, pj_rho2, rhoi, rhoj, mi, mj, voli, volj,
-                yi, yj, avisc, eps, dcoef, hydro, nu, laminar):
+                yi, yj, avisc, eps, dcoef, hydro, nu, laminar, central):
     """The terms of a fluid-fluid pair for both members, given F = W'(r)/r:
     (drho_i, ax_i, ay_i, drho_s, ax_s, ay_s).  grad_s W = -grad_i W, Pi and the continuity
     term symmetric, the delta-SPH bracket antisymmetric (0 when delta = 0), m_i and V_i
@@ -242,7 +255,13 @@ def _pair_terms(rx, ry, r2, f, uij, vij, pi_rho2, pj_rho2, rhoi, rhoj, mi, mj, v
     ay_i = -mj * gy
     ax_s = mi * gx
     ay_s = mi * gy
-    if laminar:
+    if laminar and central:
+        lam = 16.0 * nu * f * vr / ((rhoi + rhoj) * (r2 + eps))
+        ax_i += mj * lam * rx
+        ay_i += mj * lam * ry
+        ax_s -= mi * lam * rx
+        ay_s -= mi * lam * ry
+    elif laminar:
         lam = 4.0 * nu * f * r2 / ((rhoi + rhoj) * (r2 + eps))
         ax_i += mj * lam * uij
         ay_i += mj * lam * vij
@@ -253,7 +272,8 @@ def _pair_terms(rx, ry, r2, f, uij, vij, pi_rho2, pj_rho2, rhoi, rhoj, mi, mj, v
 
 
 @njit(cache=True, parallel=True, fastmath={"reassoc"})
-def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share):
+def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share,
+                 central):
     """Each fluid-fluid pair (k, s > k) of the half list once (:func:`_pair_terms`):
     particle k's terms summed into ``own[k]``, the partner's stored in ``share[:, e]`` of
     the entry e (one row per sum, so that a particle's entries are stored contiguously).
@@ -290,7 +310,7 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
                 d_e, ax_e, ay_e, d_s[e], ax_s[e], ay_s[e] = _pair_terms(
                     rx, ry, r2, f, ui - fs[s, 2], vi - fs[s, 3], pi_rho2, fs[s, 7], rhoi,
                     fs[s, 6], mi, fs[s, 8], voli, fs[s, 9], yi, fs[s, 1], avisc, eps, dcoef,
-                    hydro, nu, laminar)
+                    hydro, nu, laminar, central)
                 dr += d_e
                 fx += ax_e
                 fy += ay_e
@@ -304,7 +324,7 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
                 d_e, ax_e, ay_e, d_s[e], ax_s[e], ay_s[e] = _pair_terms(
                     rx, ry, r2, f, ui - fs[s, 2], vi - fs[s, 3], pi_rho2, fs[s, 7], rhoi,
                     fs[s, 6], mi, fs[s, 8], voli, fs[s, 9], yi, fs[s, 1], avisc, eps, dcoef,
-                    hydro, nu, laminar)
+                    hydro, nu, laminar, central)
                 dr += d_e
                 fx += ax_e
                 fy += ay_e
@@ -317,7 +337,8 @@ def _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, ow
 def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentry,
                        vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vorder, vstart, vindex,
                        h, kernel_id, c0, rho0, g, alpha, alpha_virtual, nu, delta,
-                       delta_hydrostatic, wall_pushes_only, drho, ax, ay, work, nu_virtual=-1.0):
+                       delta_hydrostatic, wall_pushes_only, drho, ax, ay, work, nu_virtual=-1.0,
+                       central=False):
     """:func:`fluid_rates` over Verlet lists (:class:`sphbc.verlet.PairLists`): the same
     pair terms, each list entry checked against r < 2h; fluid-fluid pairs evaluated once
     (:func:`_fluid_pairs`).  Fluid particle ``order[k]`` owns the half-list entries
@@ -330,14 +351,15 @@ def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentr
     ``work``: the buffers (fs, vs, own, share) of :meth:`sphbc.verlet.PairLists.work`,
     kept by the lists so that no evaluation allocates (at H/dx 320 the pair shares are
     70 MB, which a fresh allocation would fault into memory page by page every time).
-    ``nu_virtual``: as in :func:`fluid_rates`."""
+    ``nu_virtual``, ``central``: as in :func:`fluid_rates`."""
     nu_v = nu * 1.0 if nu_virtual < 0.0 else nu_virtual * 1.0
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
     fs, vs, own, share = work
     _gather(order, x, y, u, v, u, v, rho, p, m, fs)
     _gather(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vs)
     n = x.shape[0]
-    _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share)
+    _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share,
+                 central)
     d_s, ax_s, ay_s = share[0], share[1], share[2]
     for k in prange(n):
         i = order[k]
@@ -349,7 +371,7 @@ def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentr
             fy1 += ay_s[e]
         pv_rho2 = max(fs[k, 7], 0.0) if wall_pushes_only else fs[k, 7]
         d2, fx2, fy2 = _sum_listed(k, fs, pv_rho2, vs, vstart, vindex, False, h, kernel_id, c0,
-                                   alpha_virtual, nu_v, delta, hydro)
+                                   alpha_virtual, nu_v, delta, hydro, central)
         drho[i] = d1 + d2
         ax[i] = fx1 + fx2
         ay[i] = fy1 + fy2

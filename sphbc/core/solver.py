@@ -251,11 +251,11 @@ class Simulation:
                            vs.v if vs.vc is None else vs.vc, vs.rho, vp, vs.m,
                            pl.vorder, pl.vstart, pl.vindex,
                            self.h, self.kernel_id, self.c0, self.rho0, hydrostatic_g(self),
-                           n["alpha"],
-                           n["alpha"] * vs.alpha_factor, n["nu"],
+                           n["alpha"], n["alpha"] * vs.alpha_factor, n["nu"],
                            n["delta"], n["delta_hydrostatic"],
                            n["negative_pressure"] == "clip-wall", drho, ax, ay,
-                           pl.work(vs.n), n["nu"] * vs.nu_factor)
+                           pl.work(vs.n), n["nu"] * vs.nu_factor,
+                           n["laminar_form"] == "monaghan-cleary")
         if n["shifting"] and self.stage_time > self.t:  # the step's last evaluation
             self._shift = shift_sums(self, pl, vs.n)
         if f is not self.fluid:

@@ -284,7 +284,8 @@ def fluid_fluid_rates(sim):
                 empty, empty, empty, empty, empty, empty, empty, empty, empty,
                 CellGrid(empty, empty, sim.support).arrays, sim.h, sim.kernel_id, sim.c0,
                 sim.rho0, sim.g, n["alpha"], n["alpha"], n["nu"], n["delta"],
-                n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall", drho, ax, ay)
+                n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall", drho, ax, ay,
+                -1.0, n["laminar_form"] == "monaghan-cleary")
     return drho, ax, ay
 
 
