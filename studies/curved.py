@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+import curved_stress
 import curved_trace
 import study_common
 from study_common import refusal, table
@@ -177,7 +178,7 @@ def couette_rows(runs):
     return rows, series
 
 
-def write_couette(runs):
+def write_couette(runs, refresh):
     rows, series = couette_rows(runs)
     text = ["# Taylor-Couette: u_theta against A r + B / r", "",
             "taylor-couette (R_i = 0.25 m turning at 1 rad/s, R_o = 1 m, nu = 1, to 3 gap^2 / "
@@ -190,6 +191,11 @@ def write_couette(runs):
                    "outer torque / exact", "outside", "status"], rows)
     text += ["", "## Observed order of the L-infinity error", ""]
     text += table(["scheme", "gap/dx", "order"], orders(series))
+    text += ["", "## The wall stress of each laminar form on a straight wall", "",
+             "Plane Couette flow (the couette case, adami, 20 across, to its end; "
+             "studies/curved_stress.py): the plates' mean viscous load over mu U / W.", ""]
+    text += table(curved_stress.HEADER,
+                  curved_stress.rows(OUT / "flat-couette-stress.json", refresh))
     (FOLDER / "couette.md").write_text("\n".join(text) + "\n")
 
 
@@ -352,7 +358,7 @@ def main(argv=None):
     todo = configs(args.tables or args.fine)
     runs = study_common.study_runs(args, todo, OUT)
     write_cylinder(runs)
-    write_couette(runs)
+    write_couette(runs, not args.tables)
     write_flows(runs, todo, not args.tables)
     write_start()
     figure(runs)
