@@ -15,6 +15,8 @@ published Stokes-flow value), registered in :data:`sphbc.cases.builtin.CASES`.
   (geometry.cylinder), and the gap is 6 mm = H/100. A lattice point fits under it only
   if it is at least dx/2 from both walls, which needs dx <= gap, so no fluid starts under
   it below resolution 100. The floor's and the cylinder's wall particles never overlap.
+  In the surge, fluid is driven into the gap, thinner than dx at the study's resolutions;
+  studies/curved/ traces the runs that stop there and runs every scheme with a 30 mm gap.
   Probes ``C0``, ``C45``, ``C90``, ``C135``, ``C180`` lie on its surface at those angles
   [deg] from the upstream side, over the top (C0 faces the surge, C90 is the crest, C180
   is the lee).  They name the cylinder in ``probe_walls``, and the fluid's load on it is
