@@ -252,11 +252,11 @@ def write_flows(runs, configs, refresh):
            "dambreak-cylinder (Buchner's dam break with a cylinder of radius 0.12 m on the "
            "floor, 6 mm above it, at x = 2.40 m; code-to-code, no reference): peak pressure "
            "[kPa] at the cylinder's upstream probe C0 (and its time [s]), its crest C90 and "
-           "its lee C180; the largest |F_x| and |F_y| on it [kN/m]; most particles outside "
+           "its lee C180; the largest abs F_x and abs F_y on it [kN/m]; most particles outside "
            "a wall; wall time [s].  The gap-0.03 runs have the cylinder 30 mm above the "
            "floor.", ""]
-    dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max |F_x|",
-                  "max |F_y|", "outside", "wall s", "status"],
+    dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max abs F_x",
+                  "max abs F_y", "outside", "wall s", "status"],
                  flow_rows(runs, "dambreak", dambreak_measure, 6))
     found = curved_trace.traces(runs, configs, OUT / "dambreak-traces.json", refresh)
     dam += ["", "## Where the runs that diverge stop", "",

@@ -187,8 +187,10 @@ BLOCKS = {
                "square": verbatim("square.md"), "sloshing": verbatim("sloshing.md")},
     "curved": {"cylinder": verbatim("cylinder.md", 0), "orders": verbatim("cylinder.md", 1),
                "couette": verbatim("couette.md", 0), "couette_orders": verbatim("couette.md", 1),
+               "couette_stress": verbatim("couette.md", 2),
                "start": verbatim("start.md"), "array": verbatim("array.md"),
-               "dambreak": verbatim("dambreak.md")},
+               "dambreak": verbatim("dambreak.md", 0), "dambreak_traces": verbatim("dambreak.md", 1),
+               "dambreak_outside": verbatim("dambreak.md", 2)},
     "waves": {"standing": verbatim("standing.md"), "piston": verbatim("piston.md")},
 }
 

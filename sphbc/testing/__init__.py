@@ -27,8 +27,8 @@ tested on the others.  ``wall_velocity`` runs a Couette start-up in a periodic
 channel a few dx wide (:mod:`sphbc.testing.couette`), for the schemes that declare
 no-slip, wall-velocity and periodic (their registry entry's features, or
 ``features=`` for a factory the registry does not know); ``no_crossing_curved``,
-``still_water_curved`` and ``reflection_symmetry_curved`` run at a submerged cylinder (:mod:`sphbc.testing.curved`) for
-those that declare curved-walls.
+``still_water_curved`` and ``reflection_symmetry_curved`` run at a submerged cylinder
+(:mod:`sphbc.testing.curved`) for those that declare curved-walls.
 
 The strategies (:func:`wall_geometries`, :func:`particle_blocks`,
 :func:`fluid_states`, :func:`launches`, :func:`couette_starts`) are public, for an
