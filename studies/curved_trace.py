@@ -1,6 +1,7 @@
 """Where the dam breaks against a cylinder stop: each diverged ``dambreak-*`` run of
 studies/curved.py re-run with :class:`trace_divergence.DensityTrace` to its stop, and the
-particle that stopped it placed against the cylinder and the floor.
+particle that stopped it (the last traced; the fastest, where the speed guard stopped the
+run) placed against the cylinder and the floor.
 
 The traces are kept in studies/out/curved/dambreak-traces.json, keyed by run name and the
 run's status, so ``--tables`` reads them and a run that stops elsewhere is traced again.
@@ -24,7 +25,15 @@ def _trace(config, stop):
                          resolution=config["resolution"], settings=config.get("settings", {}),
                          observers=[trace])
     status = sim.run(stop + 0.01, 0.01)
-    t, pid, change, _, x, y, u, v, _, neighbours = trace.records[-1]
+    if "speed" in status or not trace.records:  # the fastest particle stopped it
+        f = sim.fluid
+        k = int(np.argmax(np.hypot(f.u, f.v)))
+        near = np.hypot(f.x - f.x[k], f.y - f.y[k]) < sim.support
+        t, pid, change, x, y, u, v = (sim.t, int(f.id[k]), f.rho[k] / sim.rho0 - 1.0,
+                                      f.x[k], f.y[k], f.u[k], f.v[k])
+        neighbours = int(near.sum()) - 1
+    else:
+        t, pid, change, _, x, y, u, v, _, neighbours = trace.records[-1]
     cx, cy = sim.case.extra["centre"]
     clearance = (math.hypot(x - cx, y - cy) - sim.case.extra["radius"]) / sim.dx
     return {"status": status, "t": t, "id": pid, "change": change, "x": x, "y": y,
