@@ -260,9 +260,9 @@ def write_flows(runs, configs, refresh):
                  flow_rows(runs, "dambreak", dambreak_measure, 6))
     found = curved_trace.traces(runs, configs, OUT / "dambreak-traces.json", refresh)
     dam += ["", "## Where the runs that diverge stop", "",
-            "Each diverged run re-run with studies/trace_divergence.py's density trace "
-            f"(threshold {curved_trace.TRACE_THRESHOLD:g}) to its stop: the last traced "
-            "particle, its distance off the cylinder's surface, its height above the floor "
+            "Each diverged run re-run to its stop (studies/curved_trace.py): the particle "
+            "that stopped it (the fastest where the speed guard did, else the one farthest "
+            "from rho0), its distance off the cylinder's surface, its height above the floor "
             "and the gap under the cylinder (in dx), its fluid neighbours within 2h.", ""]
     dam += table(curved_trace.TRACE_HEADER, curved_trace.trace_rows(found, _label))
     dam += ["", "## Particles outside a wall", "",

@@ -1,7 +1,6 @@
 """Where the dam breaks against a cylinder stop: each diverged ``dambreak-*`` run of
-studies/curved.py re-run with :class:`trace_divergence.DensityTrace` to its stop, and the
-particle that stopped it (the last traced; the fastest, where the speed guard stopped the
-run) placed against the cylinder and the floor.
+studies/curved.py re-run to its stop, and the particle that stopped it placed against the
+cylinder and the floor (``python studies/trace_divergence.py`` follows one step by step).
 
 The traces are kept in studies/out/curved/dambreak-traces.json, keyed by run name and the
 run's status, so ``--tables`` reads them and a run that stops elsewhere is traced again.
@@ -11,34 +10,27 @@ import math
 
 import numpy as np
 
-from trace_divergence import DensityTrace
-
-TRACE_THRESHOLD = 0.07  # trace_divergence's default, below the core's 0.10 guard
 
 
 def _trace(config, stop):
-    """The last traced record of ``config``'s run to just past ``stop`` [s], with the
-    particle's clearance from the cylinder and height above the floor in dx."""
+    """The particle that stopped ``config``'s run, re-run to just past ``stop`` [s]: the
+    fastest where the speed guard stopped it, else the one farthest from rho0; with its
+    clearance from the cylinder and its height above the floor in dx."""
     from sphbc import api
-    trace = DensityTrace(TRACE_THRESHOLD)
     sim, _ = api.prepare(case=config["case"], scheme=config["scheme"],
-                         resolution=config["resolution"], settings=config.get("settings", {}),
-                         observers=[trace])
+                         resolution=config["resolution"], settings=config.get("settings", {}))
     status = sim.run(stop + 0.01, 0.01)
-    if "speed" in status or not trace.records:  # the fastest particle stopped it
-        f = sim.fluid
-        k = int(np.argmax(np.hypot(f.u, f.v)))
-        near = np.hypot(f.x - f.x[k], f.y - f.y[k]) < sim.support
-        t, pid, change, x, y, u, v = (sim.t, int(f.id[k]), f.rho[k] / sim.rho0 - 1.0,
-                                      f.x[k], f.y[k], f.u[k], f.v[k])
-        neighbours = int(near.sum()) - 1
-    else:
-        t, pid, change, _, x, y, u, v, _, neighbours = trace.records[-1]
+    f = sim.fluid
+    change = f.rho / sim.rho0 - 1.0
+    k = int(np.argmax(np.hypot(f.u, f.v) if "speed" in status else np.abs(change)))
+    x, y = float(f.x[k]), float(f.y[k])
+    neighbours = int((np.hypot(f.x - x, f.y - y) < sim.support).sum()) - 1
     cx, cy = sim.case.extra["centre"]
-    clearance = (math.hypot(x - cx, y - cy) - sim.case.extra["radius"]) / sim.dx
-    return {"status": status, "t": t, "id": pid, "change": change, "x": x, "y": y,
-            "speed": math.hypot(u, v), "clearance_dx": clearance, "height_dx": y / sim.dx,
-            "gap_dx": (cy - sim.case.extra["radius"]) / sim.dx, "neighbours": neighbours}
+    R = sim.case.extra["radius"]
+    return {"status": status, "t": sim.t, "id": int(f.id[k]), "change": float(change[k]),
+            "x": x, "y": y, "speed": float(math.hypot(f.u[k], f.v[k])),
+            "clearance_dx": (math.hypot(x - cx, y - cy) - R) / sim.dx, "height_dx": y / sim.dx,
+            "gap_dx": (cy - R) / sim.dx, "neighbours": neighbours}
 
 
 def traces(runs, configs, cache, refresh):
