@@ -43,6 +43,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphbc.core.loads import reference_points
+from sphbc.core.numerics import central_laminar
 from sphbc.core.periodic import periods
 from sphbc.eos import density_array
 from sphbc.errors import ConfigError
@@ -481,7 +482,7 @@ class LiuShao:
                                   grid.arrays, sim.h, sim.kernel_id, sim.c0, n["alpha"],
                                   n["nu"], self.coef * sim.c0 ** 2, self.direction == "normal",
                                   n["negative_pressure"] == "clip-wall", self.ramp(sim.t),
-                                  self.startup_kept, n["laminar_form"] == "monaghan-cleary")
+                                  self.startup_kept, central_laminar(n))
             out[k] = float(np.sum(weights * loads / c["ds"][stations]) / np.sum(weights))
         return out
 

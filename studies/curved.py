@@ -64,7 +64,7 @@ def configs(fine=False):
             for label, extra in [("", {})] + VARIANTS.get(scheme, []):
                 if (label == "floor" and res != 60) or (label and res == RESOLUTIONS[-1]):
                     continue
-                name = f"cylinder-{scheme}{'-' + label if label else ''}-{res}"
+                name = _run_name("cylinder", scheme, label, res)
                 out.append((name, {"case": "cylinder-still", "scheme": scheme,
                                    "resolution": res, "settings": dict(extra),
                                    "out": str(OUT / f"{name}.nc")}))
@@ -72,7 +72,7 @@ def configs(fine=False):
             if gap == GAPS[-1] and not (fine or scheme in FINE):
                 continue
             for label, extra in [("", {})] + COUETTE_VARIANTS.get(scheme, []):
-                name = f"couette-{scheme}{'-' + label if label else ''}-{gap}"
+                name = _run_name("couette", scheme, label, gap)
                 out.append((name, {"case": "taylor-couette", "scheme": scheme,
                                    "resolution": gap, "settings": dict(extra),
                                    "out": str(OUT / f"{name}.nc")}))
@@ -81,11 +81,16 @@ def configs(fine=False):
             variants = [("", {})] + (DAMBREAK_VARIANTS if prefix == "dambreak" else [])
             for res in resolutions:
                 for label, extra in variants:
-                    name = f"{prefix}-{scheme}{'-' + label if label else ''}-{res}"
+                    name = _run_name(prefix, scheme, label, res)
                     out.append((name, {"case": case, "scheme": scheme, "resolution": res,
                                        "settings": dict(extra),
                                        "out": str(OUT / f"{name}.nc")}))
     return out
+
+
+def _run_name(prefix, scheme, label, res):
+    """A run's name: prefix-scheme[-label]-resolution (``_label`` reads it back)."""
+    return f"{prefix}-{scheme}{'-' + label if label else ''}-{res}"
 
 
 def _label(name):

@@ -11,6 +11,10 @@ import math
 import numpy as np
 
 
+def _stop(status):
+    """The time [s] a diverged run's status names."""
+    return float(status.rsplit("t=", 1)[1])
+
 
 def _trace(config, stop):
     """The particle that stopped ``config``'s run, re-run to just past ``stop`` [s]: the
@@ -47,8 +51,7 @@ def traces(runs, configs, cache, refresh):
         if not status.startswith("diverged"):
             continue
         if known.get(name, {}).get("run_status") != status and refresh:
-            stop = float(status.rsplit("t=", 1)[1])
-            known[name] = {"run_status": status, **_trace(by_name[name], stop)}
+            known[name] = {"run_status": status, **_trace(by_name[name], _stop(status))}
             cache.write_text(json.dumps(known, indent=1, default=float))
         if known.get(name, {}).get("run_status") == status:
             out[name] = known[name]
@@ -62,7 +65,7 @@ def trace_rows(found, label_of):
     rows = []
     for name, r in found.items():
         label, res = label_of(name)
-        rows.append([label, res, r["t"], float(r["run_status"].rsplit("t=", 1)[1]), r["id"],
+        rows.append([label, res, r["t"], _stop(r["run_status"]), r["id"],
                      r["change"], r["speed"], r["x"], r["y"], r["clearance_dx"],
                      r["height_dx"], r["gap_dx"], r["neighbours"]])
     return sorted(rows, key=lambda row: (row[0], row[1]))
@@ -71,7 +74,6 @@ def trace_rows(found, label_of):
 TRACE_HEADER = ["run", "H/dx", "traced stop s", "run's stop s", "particle", "rho/rho0 - 1",
                 "speed m/s", "x m", "y m", "off cylinder dx", "above floor dx", "gap dx",
                 "neighbours"]
-
 
 
 def excursions(ds):

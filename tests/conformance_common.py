@@ -63,6 +63,11 @@ def band(measured, margin):
 # margin (:func:`band`).
 RMS = r"hydrostatic RMS error (\S+) % > 3 %"
 CROSSED = r"^particle \d+ is (\S+) dx behind a wall"
+# monaghan's r^-12 force throwing a particle launched at rest close to a wall past the speed
+# guard: the band (-+ 25 %) is on the measured time the run diverges (an output), not on
+# the launch distance (an input of the drawn example)
+MONAGHAN_THROWN = (r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
+                   band(0.0004019, 0.25 * 0.0004019))
 REFLECTED_CYLINDER = r"^reflected cylinder: after up to 20 steps [a-z]+ differs by (\S+) "
 COUETTE = r"^row-averaged u misses the Couette series by (\S+) % of U > 2 %"
 # dbc and mdbc (its velocity = wall default: DualSPHysics' SlipMode 1) share the wall
@@ -106,23 +111,19 @@ FINDINGS = {
         "measured: 4 particles launched 0.333 dx off the left wall at 1.27 sqrt(gH), 55.8 deg "
         "off the normal, cross the step's face by 0.0145 dx after 114 steps",
         CROSSED, (2e-3, 0.03)),
-    # the band is on the measured time the run diverges (an output), not on the launch
-    # distance (an input of the drawn example)
     ("monaghan", "no_crossing", "default"): Finding(
         "measured: 12 particles at rest 0.305 dx above the floor; the r^-12 force that close "
         "to the wall particles throws them past the relaxed 100 sqrt(gH) guard at t = "
         "0.000402 s (diverged: speed): at 0.61 r0 (r0 = dx/2) Monaghan (1994)'s (r0/r)^12 "
         "is 380",
-        r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
-        band(0.0004019, 0.25 * 0.0004019)),  # -+ 25 %
+        *MONAGHAN_THROWN),
     # the curved wall (sphbc.testing.curved): monaghan's launches at a cylinder diverge as at
     # a straight wall (the first drawn example starts a particle at rest 0.25 dx off it)
     ("monaghan", "no_crossing_curved", "default"): Finding(
         "measured: 1 particle at rest 0.25 dx off the cylinder; the r^-12 force throws it "
         "past the relaxed 100 sqrt(gH) guard at t = 0.000402 s (diverged: speed), as at a "
         "straight wall",
-        r"^run diverged \(speed\) at t = (\S+) s: \d+ particle\(s\) launched at ",
-        band(0.0004019, 0.25 * 0.0004019)),  # -+ 25 %
+        *MONAGHAN_THROWN),
     ("monaghan", "still_water_curved", "default"): Finding(
         "measured RMS 4.85 % at H/dx 24 round the cylinder (> 3 %, t* = 5): no wall "
         "pressure, as in the straight tank",

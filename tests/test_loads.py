@@ -30,6 +30,7 @@ from sphbc.cases.casefile import parse_case
 from sphbc.core import solver
 from sphbc.core.loads import PARTS, bodies
 from sphbc.core.moving import hydrostatic_g, nearest_wall
+from sphbc.core.numerics import central_laminar
 from sphbc.core.physics import fluid_rates_listed
 from sphbc.errors import ConfigError, PluginError
 from sphbc.io.load_series import LOAD_VARIABLES
@@ -93,8 +94,7 @@ def virtual_part(sim, f, vs, fp, vp, pl):
                            sim.kernel_id, sim.c0, sim.rho0, hydrostatic_g(sim), n["alpha"],
                            n["alpha"] * vs.alpha_factor, n["nu"], n["delta"],
                            n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall",
-                           drho, ax, ay, work, n["nu"] * vs.nu_factor,
-                           n["laminar_form"] == "monaghan-cleary")
+                           drho, ax, ay, work, n["nu"] * vs.nu_factor, central_laminar(n))
         return ax, ay
 
     ax, ay = accelerations(pl.vstart)

@@ -55,6 +55,7 @@ from numba import njit
 
 from ..errors import PluginError
 from .moving import nearest_wall
+from .numerics import central_laminar
 from .physics import _gather, _sum_listed
 
 PARTS = ("fx_pressure", "fy_pressure", "fx_viscous", "fy_viscous", "mz")
@@ -139,7 +140,7 @@ def wall_loads(sim, f, vs, fp, vp, pl):
     _pair_loads(fs, vg, vg0, pl.order, sim.fluid.n, pl.vstart, pl.vindex, body,
                 n["negative_pressure"] == "clip-wall", sim.h, sim.kernel_id, sim.c0,
                 n["alpha"] * vs.alpha_factor, n["nu"] * vs.nu_factor,
-                n["laminar_form"] == "monaghan-cleary", cx, cy, out)
+                central_laminar(n), cx, cy, out)
     return out
 
 

@@ -63,6 +63,12 @@ NUMERICS = {
                       open_low=True, high=10.0),
 }
 
+def central_laminar(numerics):
+    """True where ``numerics`` ask for the laminar term's central form (``laminar_form``),
+    the ``central`` flag of :mod:`sphbc.core.physics`' sums."""
+    return numerics["laminar_form"] == "monaghan-cleary"
+
+
 PROBE_METHOD = ("Shepard interpolation of fluid pressure (simulation kernel, smoothing length "
                 "probe_h_factor h, negative pressure taken as 0 if probe_clip, virtual "
                 "particles excluded) at the probe point moved probe_offset dx along the nearest "

@@ -38,6 +38,7 @@ from .loads import record_loads
 from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
+from .numerics import central_laminar
 from ..contract.particles import FIELDS, ParticleSet
 from .physics import fluid_rates_listed
 from ..contract.registry import add_observer, run_manager
@@ -254,8 +255,7 @@ class Simulation:
                            n["alpha"], n["alpha"] * vs.alpha_factor, n["nu"],
                            n["delta"], n["delta_hydrostatic"],
                            n["negative_pressure"] == "clip-wall", drho, ax, ay,
-                           pl.work(vs.n), n["nu"] * vs.nu_factor,
-                           n["laminar_form"] == "monaghan-cleary")
+                           pl.work(vs.n), n["nu"] * vs.nu_factor, central_laminar(n))
         if n["shifting"] and self.stage_time > self.t:  # the step's last evaluation
             self._shift = shift_sums(self, pl, vs.n)
         if f is not self.fluid:

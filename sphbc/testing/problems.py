@@ -11,7 +11,7 @@ from ..core.eos import density_array
 from ..errors import ConfigError
 from ..geometry.walls import Wall, piece_foot, rectangle, tank
 from ..core.neighbours import CellGrid
-from ..core.numerics import NUMERICS
+from ..core.numerics import NUMERICS, central_laminar
 from ..contract.params import resolve
 from ..contract.particles import ParticleSet
 from ..core.physics import fluid_rates
@@ -285,7 +285,7 @@ def fluid_fluid_rates(sim):
                 CellGrid(empty, empty, sim.support).arrays, sim.h, sim.kernel_id, sim.c0,
                 sim.rho0, sim.g, n["alpha"], n["alpha"], n["nu"], n["delta"],
                 n["delta_hydrostatic"], n["negative_pressure"] == "clip-wall", drho, ax, ay,
-                -1.0, n["laminar_form"] == "monaghan-cleary")
+                -1.0, central_laminar(n))
     return drho, ax, ay
 
 
