@@ -127,17 +127,13 @@ FINDINGS = {
         "measured RMS 4.85 % at H/dx 24 round the cylinder (> 3 %, t* = 5): no wall "
         "pressure, as in the straight tank",
         r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(4.85, 0.49)),
-    # reflected at a cylinder: the rings behind a full circle start at the wall's first
-    # point (the reflected circle is walked from another one), so with a number of ring
-    # particles that is no multiple of four the reflected lattice is another lattice
-    # (measured: anchoring every full circle's rings at its top makes adami's, dbc's,
-    # mdbc's and marrone's pass, and leaves liu-shao's own ghost rings failing)
-    **{(scheme, "reflection_symmetry_curved", "default"): Finding(
-        f"measured: the reflected cylinder's runs differ by {value:g} sqrt(gH) after 20 "
-        "steps; the wall's rings start at its first point, which the reflection moves",
-        REFLECTED_CYLINDER, band(value, 0.25 * value))
-       for scheme, value in (("adami", 0.00345), ("dbc", 0.00129), ("mdbc", 0.00429),
-                             ("marrone", 0.00327), ("liu-shao", 0.124))},
+    # reflected at a cylinder: liu-shao's stations and ghost rings start at the circle's top
+    # like every scheme's particles (sphbc.geometry.arc_lattice), and still its reflected
+    # run differs: not traced
+    ("liu-shao", "reflection_symmetry_curved", "default"): Finding(
+        "measured: the reflected cylinder's runs differ by 0.15 sqrt(gH) after 20 steps (its "
+        "stations and ghost rings are their own mirror images: not traced further)",
+        REFLECTED_CYLINDER, band(0.15, 0.25 * 0.15)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
         "20 steps.  Stations are counted from one end of a wall whose length is no multiple "

@@ -119,6 +119,31 @@ def test_a_cylinder_of_quarter_arcs_gets_even_rings_that_fill_its_annulus():
     assert np.allclose(np.hypot(lat.ix - 0.3, lat.iy - 0.2), R + lat.depth)
 
 
+@settings(deadline=None, max_examples=20)
+@given(start=st.floats(0.0, 2 * math.pi), ccw=st.booleans(),
+       r_over_dx=st.floats(2.0, 12.0).filter(lambda r: abs(r - round(r)) > 1e-6))
+def test_a_circles_rings_are_its_own_mirror_image_wherever_it_is_walked_from(start, ccw,
+                                                                            r_over_dx):
+    """wall_lattice on a circle of four quarter arcs walked from any angle, either way: the
+    same particles as the cylinder of :func:`sphbc.geometry.cylinder` (fluid outside) or the
+    round tank (inside), and their reflection across the vertical diameter is themselves
+    (radii with a ring at dx/2 from the centre, where round-off decides, left out)."""
+    from sphbc.geometry.wall_particles import wall_lattice
+    dx, cx, cy = 0.01, 0.3, 0.2
+    R = r_over_dx * dx
+    angles = start + np.arange(4) * 0.5 * math.pi * (1 if ccw else -1)
+    wall = Wall(np.stack([cx + R * np.cos(angles), cy + R * np.sin(angles)], axis=1),
+                closed=True, arcs=((cx, cy, ccw),) * 4)
+    ref = (round_tank if ccw else cylinder)(cx, cy, R)
+    got, want = (wall_lattice([w], dx, 3 * dx) for w in (wall, ref))
+
+    def points(lat, mirror=False):
+        x = 2 * cx - lat.x if mirror else lat.x
+        return np.array(sorted(zip(np.round(x, 9), np.round(lat.y, 9))))
+    assert np.allclose(points(got), points(want), atol=1e-8)
+    assert np.allclose(points(got, mirror=True), points(got), atol=1e-8)
+
+
 def _kernel_sums(px, py, x, y, vol, h):
     from sphbc.kernels import KERNELS, kernel_w
     out = np.zeros(px.size)

@@ -11,7 +11,11 @@ cell of the annulus between rho_k -+ dx/2, so the rings fill the solid's annulus
 Each particle carries the arc's normal into the fluid at its angle, its depth, and its
 image: the point at the same depth on the fluid's side along that normal (the mirror across
 the arc).  Consecutive arcs of one circle are first merged into one (:func:`arc_runs`), so a
-circle drawn as four quarters gets evenly spaced rings.
+circle drawn as four quarters gets evenly spaced rings; a full circle's run starts at its
+top (angle pi/2) whichever point the wall is walked from, so that its rings -- and the
+stations and rings of liu-shao and of the fluid's fill, which take the same runs -- are the
+mirror images of themselves across the circle's vertical diameter, as a left-right
+reflection of the problem needs.
 
 *Corner sectors* (:func:`corner_sector`): behind a concave vertex where the wall turns by
 phi (not a right angle: those keep the square lattice of the faces' rows), the solid between
@@ -61,8 +65,8 @@ def _same_circle(p, q):
 
 
 def _closed_if_full(arc):
-    if abs(abs(arc.sweep) - TWO_PI) < 1e-9:
-        return Arc(arc.cx, arc.cy, arc.radius, arc.theta0, math.copysign(TWO_PI, arc.sweep))
+    if abs(abs(arc.sweep) - TWO_PI) < 1e-9:  # from the top: module docstring
+        return Arc(arc.cx, arc.cy, arc.radius, 0.5 * math.pi, math.copysign(TWO_PI, arc.sweep))
     return arc
 
 
