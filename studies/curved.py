@@ -252,17 +252,17 @@ def write_flows(runs, configs, refresh):
            "dambreak-cylinder (Buchner's dam break with a cylinder of radius 0.12 m on the "
            "floor, 6 mm above it, at x = 2.40 m; code-to-code, no reference): peak pressure "
            "[kPa] at the cylinder's upstream probe C0 (and its time [s]), its crest C90 and "
-           "its lee C180; the largest |F_x| and |F_y| on it [kN/m]; most particles outside "
+           "its lee C180; the largest abs F_x and abs F_y on it [kN/m]; most particles outside "
            "a wall; wall time [s].  The gap-0.03 runs have the cylinder 30 mm above the "
            "floor.", ""]
-    dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max |F_x|",
-                  "max |F_y|", "outside", "wall s", "status"],
+    dam += table(["scheme", "H/dx", "C0 peak", "C0 t", "C90 peak", "C180 peak", "max abs F_x",
+                  "max abs F_y", "outside", "wall s", "status"],
                  flow_rows(runs, "dambreak", dambreak_measure, 6))
     found = curved_trace.traces(runs, configs, OUT / "dambreak-traces.json", refresh)
     dam += ["", "## Where the runs that diverge stop", "",
-            "Each diverged run re-run with studies/trace_divergence.py's density trace "
-            f"(threshold {curved_trace.TRACE_THRESHOLD:g}) to its stop: the last traced "
-            "particle, its distance off the cylinder's surface, its height above the floor "
+            "Each diverged run re-run to its stop (studies/curved_trace.py): the particle "
+            "that stopped it (the fastest where the speed guard did, else the one farthest "
+            "from rho0), its distance off the cylinder's surface, its height above the floor "
             "and the gap under the cylinder (in dx), its fluid neighbours within 2h.", ""]
     dam += table(curved_trace.TRACE_HEADER, curved_trace.trace_rows(found, _label))
     dam += ["", "## Particles outside a wall", "",
