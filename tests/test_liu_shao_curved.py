@@ -114,13 +114,14 @@ def test_repulsion_on_a_large_radius_is_the_straight_walls(normal):
     at the particle's foot from the station's by an angle x / r <= 1e-4)."""
     R, h, coef_c2 = 1e4 * DX, 1.3 * DX, 4.0
     c, _ = arc_stations([cylinder(0.0, 0.0, R)], DX, "face")
-    k = 0  # at angle 0: the point (R, 0), normal +x, tangent -y
+    k = 0  # at the top (the circle's run starts there): normal +y, tangent +x (clockwise)
+    turn = _turn(c, k)
     line = {key: v.copy() for key, v in c.items()}
     line["curv"][:] = 0.0
     rng = np.random.default_rng(1)
     for _ in range(40):
         y, x = rng.uniform(0.05, 1.9) * DX, rng.uniform(-0.95, 0.95) * c["ds"][k]
-        px, py = R + y, -x
+        px, py = turn(R + y, -x)
         got, want = force(px, py, c, k, coef_c2, h, normal), force(px, py, line, k, coef_c2, h,
                                                                   normal)
         assert np.linalg.norm(want) > 0.0
@@ -129,26 +130,35 @@ def test_repulsion_on_a_large_radius_is_the_straight_walls(normal):
 
 @pytest.mark.parametrize("normal", [False, True])
 def test_repulsion_on_a_small_radius_uses_the_normal_distance_and_the_arc_length(normal):
-    """Cylinder of radius 2 dx: by hand, a particle at radius rho and angle -phi (walked
-    clockwise from the station at angle 0) is pushed by coef c0^2 / y chi f(y / 0.75 h)
+    """Cylinder of radius 2 dx: by hand, a particle at radius rho and angle -phi from the
+    first station (walked clockwise; the frame turned so that the station is at angle 0)
+    is pushed by coef c0^2 / y chi f(y / 0.75 h)
     with y = rho - r, chi = 1 - r phi / ds, along r_ij / |r_ij| (or the radius through it);
     none behind the circle, none past one spacing of arc length."""
     R, h, coef_c2 = 2.0 * DX, 1.3 * DX, 4.0
     c, _ = arc_stations([cylinder(0.0, 0.0, R)], DX, "face")
     ds = c["ds"][0]
     assert ds == pytest.approx(2 * math.pi * R / 13)
+    turn = _turn(c, 0)
     for rho, phi in ((R + 0.4 * DX, 0.2), (R + 1.1 * DX, 0.35), (R + 0.7 * DX, -0.1)):
-        px, py = rho * math.cos(-phi), rho * math.sin(-phi)
+        qx, qy = rho * math.cos(-phi), rho * math.sin(-phi)
         y, x = rho - R, R * phi
         mag = coef_c2 / y * (1.0 - abs(x) / ds) * f_of_q(y / (0.75 * h))
         e = (np.array([math.cos(phi), -math.sin(phi)]) if normal
-             else np.array([px - R, py]) / math.hypot(px - R, py))
-        np.testing.assert_allclose(force(px, py, c, 0, coef_c2, h, normal), mag * e,
-                                   rtol=1e-12)
-    assert not force(0.9 * R, 0.0, c, 0, coef_c2, h, normal).any()  # inside the cylinder
+             else np.array([qx - R, qy]) / math.hypot(qx - R, qy))
+        np.testing.assert_allclose(force(*turn(qx, qy), c, 0, coef_c2, h, normal),
+                                   np.array(turn(*(mag * e))), rtol=1e-12, atol=1e-12 * mag)
+    assert not force(*turn(0.9 * R, 0.0), c, 0, coef_c2, h, normal).any()  # inside it
     past = 1.01 * ds / R
-    assert not force((R + 0.3 * DX) * math.cos(past), -(R + 0.3 * DX) * math.sin(past), c, 0,
-                     coef_c2, h, normal).any()
+    assert not force(*turn((R + 0.3 * DX) * math.cos(past), -(R + 0.3 * DX) * math.sin(past)),
+                     c, 0, coef_c2, h, normal).any()
+
+
+def _turn(c, k):
+    """The rotation about the origin that takes the angle 0 to station k's angle."""
+    a = math.atan2(c["y"][k], c["x"][k])
+    ca, sa = math.cos(a), math.sin(a)
+    return lambda x, y: (ca * x - sa * y, sa * x + ca * y)
 
 
 def test_ghosts_lie_behind_the_arc_at_the_layer_depths_with_mirrored_images():
