@@ -38,10 +38,40 @@ def test_bench_reports_in_motion_and_reuses_its_start(tmp_path, monkeypatch, cap
     assert "read from" in capsys.readouterr().err
 
 
+def test_refine_splits_each_particle_over_its_own_square():
+    """refine: k * k children per particle, centred on it, a dx / k lattice inside its
+    square, with its velocity and density."""
+    from sphbc.runner.bench import refine
+    x, y = np.array([0.5, 3.0]), np.array([1.0, -2.0])
+    u, v, rho = np.array([1.0, 2.0]), np.array([-1.0, 0.5]), np.array([1000.0, 1010.0])
+    for k in (2, 3):
+        fx, fy, fu, fv, frho = refine(x, y, u, v, rho, 0.1, k)
+        assert fx.size == 2 * k * k
+        for i in range(2):
+            c = slice(i * k * k, (i + 1) * k * k)
+            assert np.allclose([fx[c].mean(), fy[c].mean()], [x[i], y[i]])
+            assert np.all(np.abs(fx[c] - x[i]) < 0.05) and np.all(np.abs(fy[c] - y[i]) < 0.05)
+            assert np.allclose(np.sort(np.unique(np.round(fx[c], 12))) - x[i],
+                               ((np.arange(k) + 0.5) / k - 0.5) * 0.1)
+            assert np.all(fu[c] == u[i]) and np.all(fv[c] == v[i]) and np.all(frho[c] == rho[i])
+
+
+def test_bench_starts_from_a_refined_state(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("SPHBC_CACHE_DIR", str(tmp_path))
+    args = ["bench", "dambreak", "--resolution", "16", "--refine-from", "8", "--steps", "2",
+            "--repeat", "1", "--t-start", "0.05", "--json"]
+    assert cli.main(args) == 0
+    out, err = capsys.readouterr()
+    res = json.loads(out.strip().splitlines()[-1])
+    assert res["fluid_particles"] == 16 * 32 and res["refined_from"] == 8
+    assert "split 2 x 2" in err and res["t"] > 0.05
+
+
 def test_bench_refuses_bad_input_in_one_line(capsys):
     for args, field in ((["--steps", "0"], "--steps"), (["--repeat", "0"], "--repeat"),
                         (["--threads", "999"], "--threads"),
-                        (["--resolution", "2"], "resolution"), (["--scheme", "nope"], "scheme")):
+                        (["--resolution", "2"], "resolution"), (["--scheme", "nope"], "scheme"),
+                        (["--resolution", "16", "--refine-from", "6"], "--refine-from")):
         assert cli.main(["bench", *args]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("sphbc: error: ") and field in err[0]

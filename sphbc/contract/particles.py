@@ -80,6 +80,21 @@ class ParticleSet:
         """An independent copy, every field included (uc, vc, body and the factors too)."""
         return self.subset(slice(None))
 
+    def id_order(self):
+        """The indices that put the set in increasing id, or None when it is so already
+        (the fluid a run made; in cell order with ``numerics.cell_order``, the writers put
+        it back)."""
+        if np.all(self.id[1:] > self.id[:-1]):
+            return None
+        return np.argsort(self.id, kind="stable")
+
+    def permute(self, index):
+        """Reorder every per-particle field in place by the index array ``index``."""
+        for name in FIELDS + ("id", "kind", "uc", "vc", "body"):
+            a = getattr(self, name)
+            if a is not None:
+                setattr(self, name, np.ascontiguousarray(a[index]))
+
     def subset(self, index):
         """The particles selected by ``index`` (a slice, mask or index array), as new arrays."""
         def pick(a):

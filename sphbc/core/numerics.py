@@ -36,6 +36,9 @@ NUMERICS = {
     "skin": Param(0.3, "Verlet-list skin in units of h: the fluid sums' pair lists reach 2h + "
                   "skin and are kept while no particle has moved more than half the skin "
                   "(0: rebuilt at every evaluation)", low=0.0, high=2.0),
+    "cell_order": Param(False, "keep the fluid in the cell order of its pair lists, "
+                        "permuted at each rebuild (sphbc.core.cellorder); outputs stay in id "
+                        "order, the sums change by round-off only"),
     "reinit": Param("none", "periodic re-initialisation of the fluid density",
                     choices=("none", "shepard", "mls")),
     "reinit_every": Param(30, "steps between density re-initialisations", low=1),

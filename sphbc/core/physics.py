@@ -172,12 +172,12 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
 
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _gather(order, x, y, u, v, uc, vc, rho, p, m, out):
     """Fill ``out`` (rows of at least ``order``'s length, ten columns) with the source set
     gathered into its cell order: x, y, u, v, uc, vc, rho, p / rho^2 (once per particle
     rather than per pair), m and the volume m / rho."""
-    for s in range(order.shape[0]):
+    for s in prange(order.shape[0]):
         j = order[s]
         out[s, 0] = x[j]
         out[s, 1] = y[j]

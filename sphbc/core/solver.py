@@ -39,6 +39,7 @@ from .interpolation import METHODS, interpolate
 from .kernels import KERNELS, SUPPORT
 from .neighbours import CellGrid
 from .numerics import central_laminar
+from .cellorder import sort_if_due
 from ..contract.particles import FIELDS, ParticleSet
 from .physics import fluid_rates_listed
 from ..contract.registry import add_observer, run_manager
@@ -52,8 +53,8 @@ class Diverged(Exception):
     """Raised inside the loop when the state leaves the physical range."""
 
 
-class _StopRequested(Exception):
-    """Raised inside the loop after a step when :meth:`Simulation.request_stop` was called."""
+class _StopRequested(Exception):  # raised after a step when request_stop was called
+    pass
 
 
 class Simulation:
@@ -216,11 +217,6 @@ class Simulation:
         self.pairs.reset()
         self._kept_queries.clear()
 
-    @property
-    def list_rebuilds(self):
-        """Fluid pair-list builds so far (``sphbc bench``)."""
-        return self.pairs.rebuilds
-
     def evaluate_rates(self):
         """Fluid rates (drho/dt, ax, ay) at the current state, gravity and the case's body
         force included.  In a periodic run the sums run over the fluid and its images
@@ -309,6 +305,7 @@ class Simulation:
         scheme's correction.  :meth:`run` calls the observers after each step."""
         if self._periodic is not None:
             self._periodic.wrap_if_due()
+        sort_if_due(self)  # numerics.cell_order: the fluid in its lists' cell order
         if self.numerics["integrator"] == "leapfrog":
             return self._leapfrog_step(dt)
         f = self.fluid

@@ -91,6 +91,12 @@ class PairLists:
         self.fx_ref = None
         self.vx_ref = None
 
+    def fluid_kept(self, x, y):
+        """True when the fluid list built last still holds for the fluid at (x, y)."""
+        if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
+            return False
+        return 2.0 * max_displacement(x, y, self.fx_ref, self.fy_ref) <= self.skin
+
     def _fluid_valid(self, x, y):
         if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
             return False

@@ -59,6 +59,13 @@ def shepard_probe(sim, px, py):
     return fluid_values_at(sim, px, py, [p, f.u, f.v], h_factor=sim.numerics["probe_h_factor"])
 
 
+def in_id_order(f):
+    """A function that returns a copy of a field of the particle set ``f`` in increasing
+    id: what a run file holds, whatever order the core keeps the fluid in."""
+    index = f.id_order()
+    return (lambda a: a.copy()) if index is None else (lambda a: a[index])
+
+
 def front_position(sim):
     """Surge front: largest x of fluid particles with y < 3 dx (NaN if none)."""
     f = sim.fluid
@@ -125,9 +132,9 @@ class Recorder:
             if self.sink is not None:
                 self.sink.flush(sim, self)
                 return
-            f = sim.fluid
+            f, by_id = sim.fluid, in_id_order(sim.fluid)
             self.snap_t.append(sim.t)
-            self.snaps.append({k: getattr(f, k).copy() for k in SNAPSHOT_FIELDS})
+            self.snaps.append({k: by_id(getattr(f, k)) for k in SNAPSHOT_FIELDS})
 
     def _sample_probes(self, sim):
         grid_time = self.next_k * self.probe_dt
@@ -157,7 +164,7 @@ class Recorder:
 
     def dataset(self, sim, attrs):
         """The run (kept in memory) as an xarray Dataset following the output contract."""
-        ids = sim.fluid.id
+        ids = in_id_order(sim.fluid)(sim.fluid.id)
         fields = {name: (np.stack([s[name] for s in self.snaps]) if self.snaps
                          else np.zeros((0, len(ids)))) for name in SNAPSHOT_FIELDS}
         shape = (len(self.probe_t), len(self.probe_names))

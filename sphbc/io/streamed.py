@@ -36,7 +36,7 @@ from ..errors import SphbcError
 from .attrs import output_attrs
 from .fingerprint import config_hash, sources_hash  # noqa: F401  (re-exported)
 from .runfile import PROGRESS, open_run, say_cut_off  # noqa: F401  (re-exported)
-from .recorder import SNAPSHOT_FIELDS, coordinate_attrs, probe_attrs
+from .recorder import SNAPSHOT_FIELDS, coordinate_attrs, in_id_order, probe_attrs
 from .load_series import define_loads, fill_bodies, load_attrs, read_loads, write_loads
 
 FINISHED = ("completed", "diverged", "refused")  # a file's status that --resume skips
@@ -102,9 +102,9 @@ class StreamWriter:
             self._create(sim, rec)
         k = self.n_snap
         try:
-            f = sim.fluid
+            f, by_id = sim.fluid, in_id_order(sim.fluid)
             for name in SNAPSHOT_FIELDS:
-                self.nc[name][k, :] = getattr(f, name)
+                self.nc[name][k, :] = by_id(getattr(f, name))
             self._write_probes(rec)
             self.nc.sync()
             self.nc["time"][k] = sim.t
@@ -198,7 +198,7 @@ class StreamWriter:
             nc["probe_time"][:] = np.full(dims["probe_time"], np.nan)
             for k in probe_vars:
                 nc[k][:] = np.full(nc[k].shape, np.nan)
-            nc["particle"][:] = f.id
+            nc["particle"][:] = in_id_order(f)(f.id)
             pv = nc["probe"]
             pv.set_auto_chartostring(False)
             L = dims["probe_strlen"]

@@ -38,7 +38,7 @@ def cache_dir():
 
 # settings that change how the step is computed, not the flow: runs that differ only in
 # these start from the same cached state (the same particles, timed both ways)
-NOT_IN_KEY = ("integrator", "skin")
+NOT_IN_KEY = ("integrator", "skin", "cell_order")
 
 
 def _state_path(case, scheme, resolution, settings, t_start):
@@ -69,9 +69,44 @@ def _load_state(sim, path):
     return True
 
 
-def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=print):
-    """A Simulation at t_start: from the cache, else run there (untimed) and cache it."""
+def refine(x, y, u, v, rho, dx, k):
+    """Each particle of spacing ``dx`` split into k x k at the centres of its square's k x k
+    sub-squares, with its velocity and density: a state in motion at k times the resolution
+    that is never run there from rest (H/dx 640 would take hours to reach t = 0.3 s)."""
+    off = ((np.arange(k) + 0.5) / k - 0.5) * dx
+    ox, oy = np.meshgrid(off, off, indexing="ij")
+    ox, oy = ox.ravel(), oy.ravel()
+    rep = lambda a: np.repeat(a, k * k)  # noqa: E731
+    return (rep(x) + np.tile(ox, x.size), rep(y) + np.tile(oy, y.size), rep(u), rep(v),
+            rep(rho))
+
+
+def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=print,
+                refine_from=None):
+    """A Simulation at t_start: from the cache, else run there (untimed) and cache it; with
+    ``refine_from`` (an H/dx that divides ``resolution``), that resolution's state split by
+    :func:`refine`."""
     from .execute import prepare
+    from ..errors import ConfigError
+    from ..io.recorder import in_id_order
+    if refine_from:
+        if refine_from < 1 or resolution % refine_from or resolution == refine_from:
+            raise ConfigError(f"--refine-from = {refine_from}: must be an H/dx below "
+                              f"{resolution} that divides it")
+        coarse = start_state(case, scheme, refine_from, settings, t_start, fresh, say)
+        f, k = coarse.fluid, resolution // refine_from
+        sim = _quiet(prepare(case, scheme, resolution, settings=settings))
+        if sim.fluid.n != f.n * k * k:
+            raise ConfigError(f"--refine-from = {refine_from}: {case}'s fluid at H/dx "
+                              f"{resolution} ({sim.fluid.n} particles) is not that of H/dx "
+                              f"{refine_from} split {k} x {k} ({f.n * k * k})")
+        for name, a in zip(("x", "y", "u", "v", "rho"),
+                           refine(f.x, f.y, f.u, f.v, f.rho, coarse.dx, k)):
+            setattr(sim.fluid, name, np.ascontiguousarray(a))
+        sim.t, sim.max_accel = coarse.t, coarse.max_accel
+        sim._set_pressure()
+        say(f"start state: H/dx {refine_from}'s at t = {coarse.t:.6g} s split {k} x {k}")
+        return sim
     if t_start <= 0:
         return _quiet(prepare(case, scheme, resolution, settings=settings))
     path = _state_path(case, scheme, resolution, settings, t_start)
@@ -84,10 +119,11 @@ def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=pr
     sim.run(t_start, t_start)
     if sim.status != "completed":
         raise SystemExit(f"sphbc: error: the run to the start time {t_start} s {sim.status}")
-    f = sim.fluid
+    f, by_id = sim.fluid, in_id_order(sim.fluid)  # as a run without cell_order keeps it
     os.makedirs(os.path.dirname(path), exist_ok=True)
     tmp = path + ".tmp.npz"
-    np.savez(tmp, x=f.x, y=f.y, u=f.u, v=f.v, rho=f.rho, t=sim.t, max_accel=sim.max_accel)
+    np.savez(tmp, x=by_id(f.x), y=by_id(f.y), u=by_id(f.u), v=by_id(f.v), rho=by_id(f.rho),
+             t=sim.t, max_accel=sim.max_accel)
     os.replace(tmp, path)
     fresh_sim = _quiet(prepare(case, scheme, resolution, settings=settings))
     _load_state(fresh_sim, path)
@@ -199,7 +235,7 @@ def first_step_time(case, scheme, resolution, cold):
 
 def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=None,
           settings=None, t_start=None, bare=False, startup=False, cold=False, fresh=False,
-          say=print, repeat=3):
+          say=print, repeat=3, refine_from=None):
     """Time ``repeat`` blocks of ``steps`` steps in motion, one after the other; return the
     figures of the fastest block as a dict (``block_walls_s``: every block's wall time)."""
     import numba
@@ -214,7 +250,8 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     if t_start is None:
         t_start = DEFAULT_START.get(case, 0.0)
     rss0 = _rss_mb()
-    sim = start_state(case, scheme, resolution, settings, t_start, fresh=fresh, say=say)
+    sim = start_state(case, scheme, resolution, settings, t_start, fresh=fresh, say=say,
+                      refine_from=refine_from)
     sim.hook.sphbc_boundary_setup(sim=sim)
     _advance(sim, 2)  # compile anything left, settle the scheme's state
     hooks = HookTimer(sim.pm)
@@ -223,13 +260,13 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     try:
         for _ in range(repeat):
             ev0, st0, t_sim0 = sim.evaluations, sim.step_count, sim.t
-            rb0 = sim.list_rebuilds
+            rb0 = sim.pairs.rebuilds
             sums.total = hooks.total = 0.0
             t0 = time.perf_counter()
             _advance(sim, steps)
             blocks.append((time.perf_counter() - t0, sums.total, hooks.total,
                            sim.evaluations - ev0, sim.step_count - st0,
-                           sim.list_rebuilds - rb0, sim.t - t_sim0))
+                           sim.pairs.rebuilds - rb0, sim.t - t_sim0))
     finally:
         sums.restore()
     # the fastest block: the machine's other load only ever slows a block down
@@ -253,6 +290,7 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
         "bytes_per_particle": round((_rss_mb() - rss0) * 2 ** 20 / max(n + sim.virtual.n, 1)),
         "threads": numba.get_num_threads(), "threading_layer": numba.threading_layer(),
         "integrator": sim.numerics["integrator"], "wall_s": wall,
+        "refined_from": refine_from,
     }
     res["simulated_s_per_wall_s"] = simulated / wall
     res["repeat"] = repeat
@@ -273,7 +311,8 @@ def report(res):
         f"{res['case']}/{res['scheme']} H/dx {res['resolution']}, the fastest of "
         f"{res['repeat']} blocks of {res['steps']} steps from t = {res['t_start']} s "
         f"({res['integrator']}), {res['threads']} threads "
-        f"({res['threading_layer']})",
+        f"({res['threading_layer']})" + (f"; the start state H/dx {res['refined_from']}'s "
+                                         "split" if res.get("refined_from") else ""),
         f"particles: {res['fluid_particles']} fluid, {res['virtual_particles']} virtual; mean "
         f"neighbours {res['mean_fluid_neighbours']} fluid + {res['mean_virtual_neighbours']} virtual",
         f"per step: {res['evaluations_per_step']:.2f} rate evaluations, "
@@ -313,6 +352,9 @@ def add_arguments(parser):
     parser.add_argument("--cold", action="store_true",
                         help="with --startup: also with an empty numba cache")
     parser.add_argument("--fresh", action="store_true", help="recompute the cached start state")
+    parser.add_argument("--refine-from", type=int, default=None, metavar="H/DX",
+                        help="start from this coarser resolution's state, each particle split "
+                        "into k x k (k = resolution / this)")
     parser.add_argument("--json", action="store_true", help="print one JSON object last")
 
 
@@ -332,7 +374,8 @@ def main(args):
         settings[k.strip()] = parse_value(v)
     res = bench(args.case, args.scheme, args.resolution, args.steps, args.threads, settings,
                 args.t_start, args.bare, args.startup, args.cold, args.fresh,
-                say=lambda s: print(s, file=sys.stderr), repeat=args.repeat)
+                say=lambda s: print(s, file=sys.stderr), repeat=args.repeat,
+                refine_from=args.refine_from)
     for line in report(res):
         print(line)
     if args.json:
