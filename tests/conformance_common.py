@@ -128,12 +128,14 @@ FINDINGS = {
         "measured RMS 4.85 % at H/dx 24 round the cylinder (> 3 %, t* = 5): no wall "
         "pressure, as in the straight tank",
         r"hydrostatic RMS error round a cylinder (\S+) % > 3 %", band(4.85, 0.49)),
-    # reflected at a cylinder: liu-shao's stations and ghost rings start at the circle's top
-    # like every scheme's particles (sphbc.geometry.arc_lattice), and still its reflected
-    # run differs: not traced
+    # reflected at a cylinder: the cylinder's stations and ghost rings are their own mirror
+    # images (they start at its top, sphbc.geometry.arc_lattice); the tank floor's are not
     ("liu-shao", "reflection_symmetry_curved", "default"): Finding(
-        "measured: the reflected cylinder's runs differ by 0.15 sqrt(gH) after 20 steps (its "
-        "stations and ghost rings are their own mirror images: not traced further)",
+        "measured: the reflected cylinder's runs differ by 0.15 sqrt(gH) after 20 steps.  "
+        "The floor's stations are counted from one end of a tank whose length is no "
+        "multiple of dx, as in reflection_symmetry (tanks of 15.67 and 12.34 dx: 120 and 96 "
+        "virtual particles of the floor and its corners not mirrored, every one of the "
+        "cylinder's mirrored; a 10 dx tank: the rates agree to 1e-12)",
         REFLECTED_CYLINDER, band(0.15, 0.25 * 0.15)),
     ("liu-shao", "reflection_symmetry", "default"): Finding(
         "measured: in a step geometry the reflected run's v differs by 0.406 sqrt(gH) after "
