@@ -4,6 +4,7 @@ Speed itself is never asserted here."""
 import json
 
 import numpy as np
+import pytest
 from test_physics import C0, RHO0, random_fluid
 from hypothesis import given
 
@@ -65,6 +66,22 @@ def test_bench_starts_from_a_refined_state(tmp_path, monkeypatch, capsys):
     res = json.loads(out.strip().splitlines()[-1])
     assert res["fluid_particles"] == 16 * 32 and res["refined_from"] == 8
     assert "split 2 x 2" in err and res["t"] > 0.05
+
+
+def test_bench_starts_any_case_in_motion_with_its_walls_there(tmp_path, monkeypatch):
+    """Beside the dam break's 0.3 s, a case's timed steps start at a tenth of its end time
+    (its case parameters applied), and a state read back from the cache has its moving
+    walls placed at its time before the scheme's setup."""
+    from sphbc.cases import build_case
+    from sphbc.runner.bench import default_start, start_state
+    monkeypatch.setenv("SPHBC_CACHE_DIR", str(tmp_path))
+    assert default_start("dambreak", {}) == 0.3
+    assert default_start("cavity", {}) == pytest.approx(0.1 * build_case("cavity").t_end)
+    assert default_start("piston", {"periods": 5, "alpha": 0.1}) == pytest.approx(
+        0.1 * build_case("piston", {"periods": 5}).t_end)
+    for _ in range(2):  # run there, then read back
+        sim = start_state("piston", "adami", 8, {}, 0.05, say=lambda s: None)
+        assert sim.t == pytest.approx(0.05) and sim.wall_motion.time == sim.t
 
 
 def test_bench_refuses_bad_input_in_one_line(capsys):

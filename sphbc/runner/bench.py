@@ -27,6 +27,21 @@ import numpy as np
 
 
 DEFAULT_START = {"dambreak": 0.3, "obstacle": 0.3}
+START_FRACTION = 0.1  # any other case: its flow at a tenth of its end time
+
+
+def default_start(case, settings):
+    """The simulated time the timed steps start at: the dam break's 0.3 s (the surge on
+    its way), else a tenth of the case's end time -- a cavity's lid or a piston's paddle
+    moving, a channel or a tank spinning up; ``settings``' case parameters apply."""
+    if case in DEFAULT_START:
+        return DEFAULT_START[case]
+    from ..cases import build_case
+    from ..core.numerics import NUMERICS
+    from .execute import split_settings
+    general, _ = split_settings(settings)
+    given = {k: v for k, v in general.items() if k not in NUMERICS}
+    return START_FRACTION * build_case(case, given or None).t_end
 BOUNDARY_HOOKS = ("sphbc_boundary_setup", "sphbc_boundary_update", "sphbc_boundary_sources",
                   "sphbc_boundary_forces", "sphbc_boundary_integrate", "sphbc_boundary_correct")
 
@@ -64,6 +79,7 @@ def _load_state(sim, path):
     for name in ("x", "y", "u", "v", "rho"):
         setattr(f, name, np.ascontiguousarray(data[name]))
     sim.t = float(data["t"])
+    sim.stage_time = sim.t  # moving walls placed there before the scheme's setup
     sim.max_accel = float(data["max_accel"])
     sim._set_pressure()
     return True
@@ -104,6 +120,7 @@ def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=pr
                            refine(f.x, f.y, f.u, f.v, f.rho, coarse.dx, k)):
             setattr(sim.fluid, name, np.ascontiguousarray(a))
         sim.t, sim.max_accel = coarse.t, coarse.max_accel
+        sim.stage_time = sim.t
         sim._set_pressure()
         say(f"start state: H/dx {refine_from}'s at t = {coarse.t:.6g} s split {k} x {k}")
         return sim
@@ -248,7 +265,7 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
         numba.set_num_threads(int(threads))
     settings = dict(settings or {})
     if t_start is None:
-        t_start = DEFAULT_START.get(case, 0.0)
+        t_start = default_start(case, settings)
     rss0 = _rss_mb()
     sim = start_state(case, scheme, resolution, settings, t_start, fresh=fresh, say=say,
                       refine_from=refine_from)
@@ -343,7 +360,8 @@ def add_arguments(parser):
                         "other; the fastest is reported (default 3)")
     parser.add_argument("--threads", type=int, default=None, help="numba threads")
     parser.add_argument("--t-start", type=float, default=None,
-                        help="simulated time of the timed steps' start (dam break: 0.3 s)")
+                        help="simulated time of the timed steps' start (dam break: 0.3 s; "
+                        "other cases: a tenth of their end time)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--bare", action="store_true",
                         help="also time the bare pair loop over a prebuilt list")
