@@ -1,7 +1,7 @@
 """The fluid-sum kernel of the working tree and of another commit, timed in one process.
 
     python studies/kernel_ab.py REV [--scheme liu-shao] [--resolution 80] [--threads 1,2]
-                                    [--rounds 20]
+                                    [--rounds 20] [--refine-from H/DX]
 
 On a shared machine whose speed drifts by tens of percent within minutes, two `sphbc
 bench` runs a minute apart cannot resolve a 10-30 % change of one kernel.  This script
@@ -26,10 +26,10 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-# positions in fluid_rates_listed's arguments (sphbc.solver.Simulation.evaluate_rates)
-FLUID_LISTS = slice(7, 12)  # order, start, index, tstart, tentry
-VIRTUAL_LISTS = slice(21, 24)  # vorder, vstart, vindex
-RATES = slice(-4, -1)  # drho, ax, ay (then work)
+# fluid_rates_listed's arguments that come from the pair lists each revision builds
+LIST_NAMES = ("order", "start", "index", "tstart", "tentry", "phases", "vorder", "vstart",
+              "vindex")
+RATE_NAMES = ("drho", "ax", "ay")
 
 
 def import_revision(rev, folder):
@@ -43,19 +43,22 @@ def import_revision(rev, folder):
     subprocess.run(["tar", "-x", "-C", folder], input=archive.stdout, check=True)
     os.rename(os.path.join(folder, "sphbc"), os.path.join(folder, name))
     sys.path.insert(0, folder)
-    physics = importlib.import_module(name + ".physics")
+    core = name + (".core" if os.path.isdir(os.path.join(folder, name, "core")) else "")
+    physics = importlib.import_module(core + ".physics")
     if not (hasattr(physics, "fluid_rates_listed")
-            and os.path.exists(os.path.join(folder, name, "verlet.py"))):
+            and os.path.exists(os.path.join(folder, *core.split("."), "verlet.py"))):
         raise SystemExit(f"kernel_ab: error: REV = {rev!r} has no fluid_rates_listed "
                          "(commits that have fluid_rates_listed)")
-    return physics, importlib.import_module(name + ".verlet")
+    return physics, importlib.import_module(core + ".verlet")
 
 
-def recorded_call(scheme, resolution):
-    """The arguments of one fluid_rates_listed call of the dam break in motion."""
+def recorded_call(scheme, resolution, refine_from=None):
+    """The arguments of one fluid_rates_listed call of the dam break in motion (``sphbc
+    bench``'s start state; ``refine_from``: as its --refine-from)."""
     from sphbc import solver
     from sphbc.bench import DEFAULT_START, start_state
-    sim = start_state("dambreak", scheme, resolution, {}, DEFAULT_START["dambreak"])
+    sim = start_state("dambreak", scheme, resolution, {}, DEFAULT_START["dambreak"],
+                      refine_from=refine_from)
     sim.hook.sphbc_boundary_setup(sim=sim)
     calls = []
     inner = solver.fluid_rates_listed
@@ -72,20 +75,30 @@ def recorded_call(scheme, resolution):
     return sim, list(calls[0])
 
 
+def _names(fn):
+    return list(inspect.signature(fn.py_func).parameters)
+
+
 def arguments_for(physics, verlet, sim, args):
-    """``args`` with the lists, rate arrays and buffers of ``verlet``'s PairLists, and the
-    three rate arrays in them."""
-    out = list(args)
+    """The recorded call ``args`` (of this tree's kernel) as ``physics``' kernel takes them,
+    by parameter name: the lists and buffers of ``verlet``'s own PairLists, fresh rate
+    arrays; returns (arguments, the three rate arrays in them)."""
+    from sphbc import physics as this
+    given = dict(zip(_names(this.fluid_rates_listed), args))
     pl = verlet.PairLists(sim.pairs.support, sim.pairs.skin)
-    x, y, vx, vy = args[0], args[1], args[12], args[13]
-    pl.update(x, y, vx, vy)
-    out[FLUID_LISTS] = [pl.order, pl.start, pl.index, pl.tstart, pl.tentry]
-    out[VIRTUAL_LISTS] = [pl.vorder, pl.vstart, pl.vindex]
-    out[RATES] = [np.empty_like(a) for a in args[RATES]]
-    if "work" in inspect.signature(physics.fluid_rates_listed.py_func).parameters:
-        out[-1] = pl.work(vx.shape[0])
-        return out, out[RATES]
-    return out[:-1], out[RATES]  # a commit before the kept buffers: no work argument
+    pl.update(given["x"], given["y"], given["vx"], given["vy"])
+    rates = [np.empty_like(given[k]) for k in RATE_NAMES]
+    out = []
+    for name in _names(physics.fluid_rates_listed):
+        if name in LIST_NAMES:
+            out.append(getattr(pl, name))
+        elif name in RATE_NAMES:
+            out.append(rates[RATE_NAMES.index(name)])
+        elif name == "work":
+            out.append(pl.work(given["vx"].shape[0]))
+        elif name in given:
+            out.append(given[name])
+    return out, rates
 
 
 def fastest(fn, args, calls=5):
@@ -102,6 +115,8 @@ def main(argv=None):
     parser.add_argument("--resolution", type=int, default=80)
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--rounds", type=int, default=20)
+    parser.add_argument("--refine-from", type=int, default=None, metavar="H/DX",
+                        help="the start state of this coarser resolution, split (sphbc bench)")
     a = parser.parse_args(argv)
     import numba
     from sphbc import physics
@@ -112,7 +127,7 @@ def main(argv=None):
                          f"[1, {numba.config.NUMBA_NUM_THREADS}]")
     with tempfile.TemporaryDirectory() as folder:
         old_physics, old_verlet = import_revision(a.rev, folder)
-        sim, args = recorded_call(a.scheme, a.resolution)
+        sim, args = recorded_call(a.scheme, a.resolution, a.refine_from)
         runs, rates = {}, {}
         for name, module, lists in (("this tree", physics, verlet),
                                     (a.rev, old_physics, old_verlet)):
