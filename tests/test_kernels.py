@@ -3,11 +3,12 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from numba import njit
 
 from sphbc.kernels import CUBIC, KERNELS, SUPPORT, WENDLAND, kernel_dw, kernel_w
+from sphbc.core.kernels import kernel_dw_over_r, kernel_w_and_dw_over_r
 
 KERNEL_IDS = [pytest.param(WENDLAND, id="wendland"), pytest.param(CUBIC, id="cubic")]
 h_values = st.floats(min_value=1e-3, max_value=10.0, allow_nan=False, allow_infinity=False)
@@ -116,3 +117,19 @@ def test_continuous_at_support_edge(kid):
     for rr in r:
         assert 0.0 < kernel_w(rr, h, kid) < 1e-6
         assert -1e-3 < kernel_dw(rr, h, kid) <= 0.0
+
+
+@njit(cache=True)
+def _both(r, h, kernel_id):
+    w, f = kernel_w_and_dw_over_r(r, h, kernel_id)
+    return w, f, kernel_w(r, h, kernel_id), kernel_dw_over_r(r, h, kernel_id)
+
+
+@pytest.mark.parametrize("kid", [WENDLAND, CUBIC])
+@settings(deadline=None)
+@given(h=h_values, q=st.floats(min_value=1e-6, max_value=2.5))
+def test_w_and_dw_over_r_in_one_call_are_the_two_calls_to_the_bit(kid, h, q):
+    """kernel_w_and_dw_over_r (the shift's pair term) returns exactly kernel_w and
+    kernel_dw_over_r, inside the support, on both pieces of the cubic and beyond 2h."""
+    w, f, w_ref, f_ref = _both(q * h, h, kid)
+    assert w == w_ref and f == f_ref

@@ -67,3 +67,23 @@ def kernel_dw_over_r(r, h, kernel_id):
         return a * (-3.0 + 2.25 * q)
     t = 2.0 - q
     return a * (-0.75 * t * t) / q
+
+
+@njit(cache=True, inline="always")
+def kernel_w_and_dw_over_r(r, h, kernel_id):
+    """(:func:`kernel_w`, :func:`kernel_dw_over_r`) of one pair in one call: the same
+    expressions, so the same values to the bit, with one test of the support and of the
+    piece (a sum that needs both, as the shift does, pays one branch a pair)."""
+    q = r / h
+    if q >= 2.0:
+        return 0.0, 0.0
+    if kernel_id == WENDLAND:
+        t = 1.0 - 0.5 * q
+        w = 7.0 / (4.0 * math.pi * h * h) * t * t * t * t * (2.0 * q + 1.0)
+        return w, (-5.0 * 7.0 / (4.0 * math.pi)) / (h * h * h * h) * t * t * t
+    a = 10.0 / (7.0 * math.pi * h * h)
+    b = 10.0 / (7.0 * math.pi) / (h * h * h * h)
+    if q < 1.0:
+        return a * (1.0 - 1.5 * q * q + 0.75 * q * q * q), b * (-3.0 + 2.25 * q)
+    t = 2.0 - q
+    return a * 0.25 * t * t * t, b * (-0.75 * t * t) / q

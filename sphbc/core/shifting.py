@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit, prange
 
 from .guards import max_norm
-from .kernels import kernel_dw_over_r, kernel_w
+from .kernels import kernel_w, kernel_w_and_dw_over_r
 
 R, N = 0.2, 4  # Sun et al. (2017): the anti-clustering term's weight and power
 
@@ -38,9 +38,9 @@ def _pair(xi, yi, src, s, h, kernel_id, w0):
     r2 = rx * rx + ry * ry
     if r2 <= 0.0 or r2 >= 4.0 * h * h:
         return 0.0, 0.0
-    r = np.sqrt(r2)
-    q = kernel_w(r, h, kernel_id) / w0
-    f = (1.0 + R * q ** N) * kernel_dw_over_r(r, h, kernel_id)
+    w, dw_over_r = kernel_w_and_dw_over_r(np.sqrt(r2), h, kernel_id)
+    q = w / w0
+    f = (1.0 + R * q ** N) * dw_over_r
     return f * rx, f * ry
 
 
