@@ -172,23 +172,28 @@ def fluid_rates(x, y, u, v, rho, p, m, fgrid, vx, vy, vu, vv, vuc, vvc, vrho, vp
 
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, inline="always")
+def _gather_one(s, j, x, y, u, v, uc, vc, rho, p, m, out):
+    """Row s of a gathered set (:func:`_gather`) from particle j."""
+    out[s, 0] = x[j]
+    out[s, 1] = y[j]
+    out[s, 2] = u[j]
+    out[s, 3] = v[j]
+    out[s, 4] = uc[j]
+    out[s, 5] = vc[j]
+    out[s, 6] = rho[j]
+    out[s, 7] = p[j] / (rho[j] * rho[j])
+    out[s, 8] = m[j]
+    out[s, 9] = m[j] / rho[j]
+
+
+@njit(cache=True)
 def _gather(order, x, y, u, v, uc, vc, rho, p, m, out):
     """Fill ``out`` (rows of at least ``order``'s length, ten columns) with the source set
     gathered into its cell order: x, y, u, v, uc, vc, rho, p / rho^2 (once per particle
     rather than per pair), m and the volume m / rho."""
-    for s in prange(order.shape[0]):
-        j = order[s]
-        out[s, 0] = x[j]
-        out[s, 1] = y[j]
-        out[s, 2] = u[j]
-        out[s, 3] = v[j]
-        out[s, 4] = uc[j]
-        out[s, 5] = vc[j]
-        out[s, 6] = rho[j]
-        out[s, 7] = p[j] / (rho[j] * rho[j])
-        out[s, 8] = m[j]
-        out[s, 9] = m[j] / rho[j]
+    for s in range(order.shape[0]):
+        _gather_one(s, order[s], x, y, u, v, uc, vc, rho, p, m, out)
 
 
 @njit(cache=True, inline="always")
@@ -355,7 +360,8 @@ def fluid_rates_listed(x, y, u, v, rho, p, m, order, start, index, tstart, tentr
     nu_v = nu * 1.0 if nu_virtual < 0.0 else nu_virtual * 1.0
     hydro = rho0 * g / (c0 * c0) if delta_hydrostatic else 0.0
     fs, vs, own, share = work
-    _gather(order, x, y, u, v, u, v, rho, p, m, fs)
+    for k in prange(x.shape[0]):  # the fluid gathered (_gather) by both threads
+        _gather_one(k, order[k], x, y, u, v, u, v, rho, p, m, fs)
     _gather(vorder, vx, vy, vu, vv, vuc, vvc, vrho, vp, vm, vs)
     n = x.shape[0]
     _fluid_pairs(fs, start, index, h, kernel_id, c0, alpha, nu, delta, hydro, own, share,
