@@ -3,7 +3,7 @@
 
     python studies/speed_scale.py OLD NEW [--scheme dbc] [--resolutions 80,160,320,640]
                                   [--threads 1,2] [--rounds 2] [--refine-from 160]
-                                  [--set-new KEY=VALUE]...
+                                  [--set-new KEY=VALUE]... [--name STEM]
 
 Every point is `sphbc bench dambreak` from t = 0.3 s, in a fresh process of each commit's
 own code (a git worktree each, as studies/bench_commits.py makes them), OLD then NEW in
@@ -13,7 +13,8 @@ particle split k x k (`sphbc bench --refine-from`; H/dx 640 from rest to t = 0.3
 take hours), written once into a private cache folder under the key each commit's bench
 reads, so that both time the same particles.  ``--set-new`` settings go to NEW's runs only
 (NEW may be OLD with another setting: ``HEAD HEAD --set-new cell_order=true``).  Writes
-studies/speed/scale-<scheme>.md (and .png: the cost against particle count).
+studies/speed/<STEM>.md (default scale-<scheme>; and .png: the cost against particle
+count).
 """
 import argparse
 import json
@@ -78,6 +79,8 @@ def main(argv=None):
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--refine-from", type=int, default=160)
     parser.add_argument("--set-new", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--name", default=None,
+                        help="the table's and figure's file name (default scale-<scheme>)")
     args = parser.parse_args(argv)
     resolutions = [int(r) for r in args.resolutions.split(",")]
     threads = [int(t) for t in args.threads.split(",")]
@@ -115,11 +118,13 @@ def main(argv=None):
 
 def write(args, resolutions, threads, best, labels):
     FOLDER.mkdir(exist_ok=True)
-    name = FOLDER / f"scale-{args.scheme}.md"
+    stem = args.name or f"scale-{args.scheme}"
+    name = FOLDER / f"{stem}.md"
     base = {(t, k): ns_per(best[resolutions[0], t, k]) for t in threads for k in ("old", "new")}
     lines = [f"# Cost per particle-evaluation in motion, {args.scheme}", "",
              f"`python studies/speed_scale.py {args.old} {args.new} --scheme {args.scheme}"
              + "".join(f" --set-new {s}" for s in args.set_new)
+             + (f" --name {args.name}" if args.name else "")
              + f"` (above H/dx {args.refine_from} the start state is its state split); "
              f"old: {labels['old']}, new: {labels['new']}; the fastest of {args.rounds} "
              "interleaved rounds; ns per particle-evaluation times the threads, and over "
@@ -160,7 +165,7 @@ def write(args, resolutions, threads, best, labels):
     ax.set_ylim(bottom=0)
     ax.set_title(f"Dam break in motion (t = {T_START} s), {args.scheme}, sphbc bench")
     ax.legend(fontsize=7)
-    fig.savefig(FOLDER / f"scale-{args.scheme}.png", dpi=120)
+    fig.savefig(FOLDER / f"{stem}.png", dpi=120)
 
 
 if __name__ == "__main__":
