@@ -37,7 +37,7 @@ Choices the paper leaves open, with the defaults:
   times the normal velocity it crossed with (e < 1 an inelastic wall collision, as in
   Kruisbrink et al. 2018, J. Appl. Math. Phys. 6:1860).
 * ``arc_slip`` = zero-stress: under free slip an arc's image has u_t r_g / r_i (zero shear
-  stress on a curve); tangent keeps u_t, whose stress drove a layer round a cylinder (docs).
+  stress on a curve); tangent keeps u_t, a stress -mu u_theta / r on a sliding layer (docs).
 """
 import numpy as np
 from numba import njit
