@@ -84,6 +84,21 @@ def test_bench_starts_any_case_in_motion_with_its_walls_there(tmp_path, monkeypa
         assert sim.t == pytest.approx(0.05) and sim.wall_motion.time == sim.t
 
 
+@pytest.mark.skipif(__import__("numba").config.NUMBA_NUM_THREADS < 2,
+                    reason="needs two numba threads")
+def test_bench_scaling_reports_both_speedups(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("SPHBC_CACHE_DIR", str(tmp_path))
+    args = ["bench", "dambreak", "--resolution", "8", "--steps", "2", "--repeat", "1",
+            "--t-start", "0.05", "--scaling", "--json"]
+    assert cli.main(args) == 0
+    out = capsys.readouterr().out
+    res = json.loads(out.strip().splitlines()[-1])
+    for key in ("step_ms_1_thread", "step_ms_2_threads", "step_speedup_2_threads",
+                "bare_speedup_2_threads"):
+        assert res[key] > 0, key
+    assert "1 -> 2 threads, alternating" in out
+
+
 def test_bench_refuses_bad_input_in_one_line(capsys):
     for args, field in ((["--steps", "0"], "--steps"), (["--repeat", "0"], "--repeat"),
                         (["--threads", "999"], "--threads"),

@@ -225,6 +225,27 @@ def bare_rate(sim, repeat=20):
     return f.n * repeat / (time.perf_counter() - t0)
 
 
+def thread_scaling(sim, steps, rounds=6):
+    """The step's and the bare pair loop's speed-up from 1 to 2 threads, measured in one
+    process, 1 and 2 threads alternating block by block (a shared machine's speed drifts
+    by tens of percent within minutes; both thread counts see each drift): the fastest
+    block of each, and their ratio, for the step (``steps`` steps a block) and the bare
+    loop.  Needs NUMBA_NUM_THREADS >= 2; leaves numba at 2 threads."""
+    import numba
+    best = {("step", 1): float("inf"), ("step", 2): float("inf"),
+            ("bare", 1): 0.0, ("bare", 2): 0.0}
+    for _ in range(rounds):
+        for t in (1, 2):
+            numba.set_num_threads(t)
+            t0 = time.perf_counter()
+            _advance(sim, steps)
+            best["step", t] = min(best["step", t], (time.perf_counter() - t0) / steps)
+            best["bare", t] = max(best["bare", t], bare_rate(sim, repeat=5))
+    return {"step_ms_1_thread": 1e3 * best["step", 1], "step_ms_2_threads": 1e3 * best["step", 2],
+            "step_speedup_2_threads": best["step", 1] / best["step", 2],
+            "bare_speedup_2_threads": best["bare", 2] / best["bare", 1]}
+
+
 def _rss_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -252,7 +273,7 @@ def first_step_time(case, scheme, resolution, cold):
 
 def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=None,
           settings=None, t_start=None, bare=False, startup=False, cold=False, fresh=False,
-          say=print, repeat=3, refine_from=None):
+          say=print, repeat=3, refine_from=None, scaling=False):
     """Time ``repeat`` blocks of ``steps`` steps in motion, one after the other; return the
     figures of the fastest block as a dict (``block_walls_s``: every block's wall time)."""
     import numba
@@ -315,6 +336,10 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     if bare:
         res["bare_loop_particle_evaluations_per_s"] = bare_rate(sim)
         res["full_over_bare"] = res["particle_evaluations_per_s"] / res["bare_loop_particle_evaluations_per_s"]
+    if scaling:
+        if numba.config.NUMBA_NUM_THREADS < 2:
+            raise ConfigError("--scaling: needs two numba threads (NUMBA_NUM_THREADS >= 2)")
+        res.update(thread_scaling(sim, steps))
     if startup:
         res["warm_start_s"] = first_step_time(case, scheme, resolution, cold=False)
         if cold:
@@ -344,6 +369,10 @@ def report(res):
     if "bare_loop_particle_evaluations_per_s" in res:
         lines.append(f"bare pair loop {res['bare_loop_particle_evaluations_per_s']:.3g} "
                      f"particle-evaluations/s; full step / bare loop {res['full_over_bare']:.2f}")
+    if "step_speedup_2_threads" in res:
+        lines.append(f"1 -> 2 threads, alternating: step {res['step_ms_1_thread']:.2f} -> "
+                     f"{res['step_ms_2_threads']:.2f} ms ({res['step_speedup_2_threads']:.2f}x), "
+                     f"bare pair loop {res['bare_speedup_2_threads']:.2f}x")
     if "warm_start_s" in res:
         lines.append(f"process start to first step: warm cache {res['warm_start_s']:.1f} s"
                      + (f", cold cache {res['cold_start_s']:.1f} s" if "cold_start_s" in res else ""))
@@ -365,6 +394,9 @@ def add_arguments(parser):
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--bare", action="store_true",
                         help="also time the bare pair loop over a prebuilt list")
+    parser.add_argument("--scaling", action="store_true",
+                        help="also the step's and the bare loop's 2-thread speed-up, 1 and 2 "
+                        "threads alternating in this process")
     parser.add_argument("--startup", action="store_true",
                         help="also time process start to first step (warm cache)")
     parser.add_argument("--cold", action="store_true",
@@ -393,7 +425,7 @@ def main(args):
     res = bench(args.case, args.scheme, args.resolution, args.steps, args.threads, settings,
                 args.t_start, args.bare, args.startup, args.cold, args.fresh,
                 say=lambda s: print(s, file=sys.stderr), repeat=args.repeat,
-                refine_from=args.refine_from)
+                refine_from=args.refine_from, scaling=args.scaling)
     for line in report(res):
         print(line)
     if args.json:
