@@ -64,13 +64,6 @@ def bench(tree, env, scheme, res, threads, settings):
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def short(ref):
-    """``ref`` with its commit's short hash (a branch name moves on; the hash does not)."""
-    done = subprocess.run(["git", "-C", str(HERE.parent), "rev-parse", "--short", ref],
-                          capture_output=True, text=True)
-    return f"{ref} ({done.stdout.strip()})" if done.returncode == 0 else ref
-
-
 def ns_per(r):
     """ns per particle-evaluation, times the threads (one core's cost)."""
     return 1e9 * r["threads"] / r["particle_evaluations_per_s"]
@@ -98,7 +91,7 @@ def main(argv=None):
     for f in (own / "bench").glob(f"dambreak-{args.scheme}-*.npz"):
         shutil.copy(f, cache / "bench" / f.name)
     refined_states(args.scheme, resolutions, args.refine_from, cache)
-    labels = {"old": short(args.old), "new": short(args.new) + "".join(f" {s}" for s in args.set_new)}
+    labels = {"old": args.old, "new": args.new + "".join(f" {s}" for s in args.set_new)}
     best = {}
     with ExitStack() as stack:
         trees = {}
