@@ -38,18 +38,14 @@ STEPS = {80: 60, 160: 30, 320: 12, 640: 4}
 def refined_states(scheme, resolutions, refine_from, cache):
     """Write into ``cache`` the start state of each resolution above ``refine_from`` (that
     resolution's state split), under the key sphbc bench reads it by."""
-    import numpy as np
-    from sphbc.runner.bench import _state_path, start_state
+    from sphbc.runner.bench import _state_path, save_state, start_state
     os.environ["SPHBC_CACHE_DIR"] = str(cache)
     for res in resolutions:
         if res <= refine_from:
             continue
         sim = start_state("dambreak", scheme, res, {}, T_START, refine_from=refine_from,
                           say=lambda s: print(s, flush=True))
-        f = sim.fluid
-        path = _state_path("dambreak", scheme, res, {}, T_START)
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        np.savez(path, x=f.x, y=f.y, u=f.u, v=f.v, rho=f.rho, t=sim.t, max_accel=sim.max_accel)
+        save_state(sim, _state_path("dambreak", scheme, res, {}, T_START))
 
 
 def bench(tree, env, scheme, res, threads, settings):

@@ -188,3 +188,16 @@ class CtrlC:
     def sphbc_step_end(self, sim):
         if sim.t >= self.at:
             raise KeyboardInterrupt
+
+
+def interrupted_and_resumed(tmp_path, config, at=0.0205):
+    """(ref, out): the run of ``config`` (sphbc.api.execute) straight through into ref, and
+    into out stopped by :class:`CtrlC` at ``at`` s, then resumed to its end."""
+    from sphbc import api
+    _, ref = api.execute(dict(config, out=str(tmp_path / "ref.nc")))
+    out = str(tmp_path / "r.nc")
+    sim, _ = api.execute(dict(config, out=out, observers=(CtrlC(at),)))
+    assert sim.status == "interrupted"
+    sim, _ = api.execute(dict(config, out=out, resume=True))
+    assert sim.status == "completed"
+    return ref, out

@@ -89,24 +89,8 @@ def test_cell_order_runs_do_not_depend_on_the_thread_count():
 
 def test_a_resumed_cell_order_run_is_bit_for_bit(tmp_path):
     """Interrupted mid-run, then resumed: the streamed file equals the uninterrupted run's."""
-    from pluggy import HookimplMarker
+    from conftest import interrupted_and_resumed
     from test_stream import assert_same_run
-    hookimpl = HookimplMarker("sphbc")
-
-    class CtrlC:
-        plugin_name = "ctrl-c"
-
-        @hookimpl
-        def sphbc_step_end(self, sim):
-            if sim.t >= 0.0305:
-                raise KeyboardInterrupt
-
     config = {"case": "dambreak", "scheme": "dbc", "resolution": 8, "t_end": 0.08,
               "dt_out": 0.01, "settings": {"cell_order": True}}
-    _, ref = api.execute(dict(config, out=str(tmp_path / "ref.nc")))
-    out = str(tmp_path / "r.nc")
-    sim, _ = api.execute(dict(config, out=out, observers=(CtrlC(),)))
-    assert sim.status == "interrupted"
-    sim, _ = api.execute(dict(config, out=out, resume=True))
-    assert sim.status == "completed"
-    assert_same_run(ref, out)
+    assert_same_run(*interrupted_and_resumed(tmp_path, config, at=0.0305))

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphbc import api, hookimpl
+from sphbc import api
+from conftest import interrupted_and_resumed
 from test_stream import assert_same_run
 
 ROLL = {"case": "sloshing", "resolution": 10, "t_end": 0.3, "dt_out": 0.05}
@@ -20,21 +21,8 @@ ROLL = {"case": "sloshing", "resolution": 10, "t_end": 0.3, "dt_out": 0.05}
 @pytest.mark.parametrize("scheme, settings", [("dbc", {}), ("mirror", {}),
                                               ("adami", {"shifting": 4.0})])
 def test_a_rolling_tank_resumed_after_ctrl_c_is_bit_for_bit(tmp_path, scheme, settings):
-    class CtrlC:
-        plugin_name = "ctrl-c"
-
-        @hookimpl
-        def sphbc_step_end(self, sim):
-            if sim.t >= 0.13:
-                raise KeyboardInterrupt
-
-    config = dict(ROLL, scheme=scheme, settings=settings)
-    _, ref = api.execute(dict(config, out=str(tmp_path / "ref.nc")))
-    out = str(tmp_path / "r.nc")
-    sim, _ = api.execute(dict(config, out=out, observers=(CtrlC(),)))
-    assert sim.status == "interrupted"
-    sim, _ = api.execute(dict(config, out=out, resume=True))
-    assert sim.status == "completed"
+    ref, out = interrupted_and_resumed(tmp_path, dict(ROLL, scheme=scheme, settings=settings),
+                                       at=0.13)
     assert_same_run(ref, out)
     with xr.open_dataset(out) as ds:  # the tank did roll: its walls differ from t = 0's
         from sphbc.analysis.moving import walls_at

@@ -15,7 +15,7 @@ import sphbc
 from sphbc import api, cli, hookimpl
 from sphbc.cases.casefile import parse_case
 from sphbc.errors import ConfigError
-from conftest import CtrlC
+from conftest import interrupted_and_resumed
 
 LINE = {"L": (0.05, 0.05, 1.1, 0.5, 6)}  # across the dam-break column, into the air
 
@@ -271,12 +271,7 @@ def test_resume_with_probe_lines_is_bit_for_bit(tmp_path):
     probe_v and the line's probes included (tests/test_stream.py checks the rest)."""
     config = {"case": "dambreak", "resolution": 8, "t_end": 0.05, "dt_out": 0.01,
               "probe_lines": LINE}
-    _, ref = api.execute(dict(config, out=str(tmp_path / "ref.nc")))
-    out = str(tmp_path / "r.nc")
-    sim, _ = api.execute(dict(config, out=out, observers=(CtrlC(),)))
-    assert sim.status == "interrupted"
-    sim, _ = api.execute(dict(config, out=out, resume=True))
-    assert sim.status == "completed"
+    ref, out = interrupted_and_resumed(tmp_path, config)
     with xr.open_dataset(ref) as a, xr.open_dataset(out) as b:
         assert set(a.variables) == set(b.variables) and "probe_u" in a
         for k in a.variables:

@@ -92,12 +92,8 @@ class PairLists:
         self.vx_ref = None
 
     def fluid_kept(self, x, y):
-        """True when the fluid list built last still holds for the fluid at (x, y)."""
-        if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
-            return False
-        return 2.0 * max_displacement(x, y, self.fx_ref, self.fy_ref) <= self.skin
-
-    def _fluid_valid(self, x, y):
+        """True when the fluid list built last still holds for the fluid at (x, y); sets
+        ``d_fluid``, the fluid's largest displacement since that build."""
         if self.fx_ref is None or self.fx_ref.shape[0] != x.shape[0]:
             return False
         self.d_fluid = max_displacement(x, y, self.fx_ref, self.fy_ref)
@@ -111,7 +107,7 @@ class PairLists:
 
     def update(self, x, y, vx, vy):
         """Make the lists valid for the fluid at (x, y) and the virtual set at (vx, vy)."""
-        if not self._fluid_valid(x, y):
+        if not self.fluid_kept(x, y):
             grid = CellGrid(x, y, self.radius)
             self.order = grid.order
             self.fx_ref, self.fy_ref = x.copy(), y.copy()

@@ -71,17 +71,24 @@ def _quiet(prepared):
     return sim
 
 
+STATE = ("x", "y", "u", "v", "rho")  # the fluid's fields a start state holds
+
+
+def _set_state(sim, fields, t, max_accel):
+    """Put the fluid ``fields`` (arrays of STATE) of time t into ``sim``."""
+    for name, a in zip(STATE, fields):
+        setattr(sim.fluid, name, np.ascontiguousarray(a))
+    sim.t = float(t)
+    sim.stage_time = sim.t  # moving walls placed there before the scheme's setup
+    sim.max_accel = float(max_accel)
+    sim._set_pressure()
+
+
 def _load_state(sim, path):
     data = np.load(path)
-    f = sim.fluid
-    if data["x"].shape[0] != f.n:
+    if data["x"].shape[0] != sim.fluid.n:
         return False
-    for name in ("x", "y", "u", "v", "rho"):
-        setattr(f, name, np.ascontiguousarray(data[name]))
-    sim.t = float(data["t"])
-    sim.stage_time = sim.t  # moving walls placed there before the scheme's setup
-    sim.max_accel = float(data["max_accel"])
-    sim._set_pressure()
+    _set_state(sim, [data[name] for name in STATE], data["t"], data["max_accel"])
     return True
 
 
@@ -97,6 +104,18 @@ def refine(x, y, u, v, rho, dx, k):
             rep(rho))
 
 
+def save_state(sim, path):
+    """Keep the fluid of ``sim`` at its time as the start state ``path`` (:func:`_load_state`
+    reads it), in id order, as a run without cell_order keeps it."""
+    from ..io.recorder import in_id_order
+    f, by_id = sim.fluid, in_id_order(sim.fluid)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".tmp.npz"
+    np.savez(tmp, t=sim.t, max_accel=sim.max_accel,
+             **{name: by_id(getattr(f, name)) for name in STATE})
+    os.replace(tmp, path)
+
+
 def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=print,
                 refine_from=None):
     """A Simulation at t_start: from the cache, else run there (untimed) and cache it; with
@@ -104,7 +123,6 @@ def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=pr
     :func:`refine`."""
     from .execute import prepare
     from ..errors import ConfigError
-    from ..io.recorder import in_id_order
     if refine_from:
         if refine_from < 1 or resolution % refine_from or resolution == refine_from:
             raise ConfigError(f"--refine-from = {refine_from}: must be an H/dx below "
@@ -116,12 +134,8 @@ def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=pr
             raise ConfigError(f"--refine-from = {refine_from}: {case}'s fluid at H/dx "
                               f"{resolution} ({sim.fluid.n} particles) is not that of H/dx "
                               f"{refine_from} split {k} x {k} ({f.n * k * k})")
-        for name, a in zip(("x", "y", "u", "v", "rho"),
-                           refine(f.x, f.y, f.u, f.v, f.rho, coarse.dx, k)):
-            setattr(sim.fluid, name, np.ascontiguousarray(a))
-        sim.t, sim.max_accel = coarse.t, coarse.max_accel
-        sim.stage_time = sim.t
-        sim._set_pressure()
+        _set_state(sim, refine(f.x, f.y, f.u, f.v, f.rho, coarse.dx, k), coarse.t,
+                   coarse.max_accel)
         say(f"start state: H/dx {refine_from}'s at t = {coarse.t:.6g} s split {k} x {k}")
         return sim
     if t_start <= 0:
@@ -136,12 +150,7 @@ def start_state(case, scheme, resolution, settings, t_start, fresh=False, say=pr
     sim.run(t_start, t_start)
     if sim.status != "completed":
         raise SystemExit(f"sphbc: error: the run to the start time {t_start} s {sim.status}")
-    f, by_id = sim.fluid, in_id_order(sim.fluid)  # as a run without cell_order keeps it
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    tmp = path + ".tmp.npz"
-    np.savez(tmp, x=by_id(f.x), y=by_id(f.y), u=by_id(f.u), v=by_id(f.v), rho=by_id(f.rho),
-             t=sim.t, max_accel=sim.max_accel)
-    os.replace(tmp, path)
+    save_state(sim, path)
     fresh_sim = _quiet(prepare(case, scheme, resolution, settings=settings))
     _load_state(fresh_sim, path)
     return fresh_sim
