@@ -60,18 +60,21 @@ VARIANTS = {"tank": {"adami": [("no-a_w", {"scheme.wall_acceleration": False}),
                                  ("pb-0.05", {"background_pressure": 0.05}),
                                  ("shift-4", {"shifting": 4.0}),
                                  ("shift-4-c0-20", {"shifting": 4.0, "c0_factor": 20.0}),
+                                 ("shift-4-c0-40", {"shifting": 4.0, "c0_factor": 40.0}),
                                  ("shift-4-c0-80", {"shifting": 4.0, "c0_factor": 80.0}),
                                  ("shift-4-c0-20-pb", {"shifting": 4.0, "c0_factor": 20.0,
                                                        "background_pressure": 0.0025}),
                                  ("reinit-shepard", {"reinit": "shepard"}),
                                  ("keep", {"negative_pressure": "keep"})],
                        "marrone": [("clip-wall", {"negative_pressure": "clip-wall"})]}}
-# the variants of the long runs (--square-40: adami's shifted square at two c0, marrone with
+# the variants of the long runs (--square-40: adami's shifted square at three c0, marrone with
 # clip-wall)
 LONG_VARIANTS = {"piston": {},
                  "square": {"adami": [("shift-4", {"shifting": 4.0}),
                                       ("shift-4-c0-20", {"shifting": 4.0,
-                                                         "c0_factor": 20.0})],
+                                                         "c0_factor": 20.0}),
+                                      ("shift-4-c0-40", {"shifting": 4.0,
+                                                         "c0_factor": 40.0})],
                             "marrone": [("clip-wall", {"negative_pressure": "clip-wall"})]}}
 CASE = {"tank": "accelerated-tank", "piston": "piston", "square": "moving-square",
         "sloshing": "sloshing"}
@@ -236,21 +239,32 @@ def square_measure(ds, label, res, runs):
         t = ds["time"].values
         rho = ds["rho"].values[(t >= 1.2) & (t <= 8.0)]  # snapshots in the window
         creep = 100 * (float(np.nanmean(rho)) / float(ds.attrs["rho0"]) - 1.0)
-        return (1.2, 8.0), [d["rms_over_mean"], d["mean"], d["ref_mean"], d["viscous_mean"],
-                            d["ref_viscous_mean"], d["peak_hz"], float(ds.attrs["c0"]), creep]
+        late = square_drag(ds, 2.5, 8.0)  # after the start-up's acoustic reflection
+        late_ratio = late.get("surface_mean", math.nan) / late["ref_mean"]
+        return (1.2, 8.0), [d["rms_over_mean"], d["mean"],
+                            d.get("surface_rms_over_mean", math.nan),
+                            d.get("surface_mean", math.nan), late_ratio, d["ref_mean"],
+                            d["viscous_mean"], d["ref_viscous_mean"], d["peak_hz"],
+                            float(ds.attrs["c0"]), creep]
     except (ValueError, KeyError):
-        return (1.2, 8.0), [math.nan] * 8
+        return (1.2, 8.0), [math.nan] * 11
 
 
 def write_square(runs):
-    header = ["scheme", "D/dx", "Cd RMS / mean", "Cd mean", "reference mean", "Cd_v mean",
-              "reference Cd_v", "noise peak Hz", "c0", "mean rho %"] + COMMON
+    header = ["scheme", "D/dx", "Cd RMS / mean", "Cd mean", "surface Cd RMS / mean",
+              "surface Cd mean", "surface / reference after 2.5 s", "reference mean",
+              "Cd_v mean", "reference Cd_v", "noise peak Hz", "c0", "mean rho %"] + COMMON
     return write_page(
         "square", "Moving square (SPHERIC 6, Re 100): drag against the reference",
         "Cd = -F_x / (0.5 rho0 U^2 D) from the loads on the square (pressure and viscous "
         "parts); its RMS difference from the reference (Cd_p + Cd_v) over t in [1.2, 8] s over "
-        "the reference's mean there; the means, and those of the viscous part; the "
-        "frequency of the largest peak of the difference's spectrum over that window (a "
+        "the reference's mean there; the same with the pressure part from the surface "
+        "(the probed pressure integrated over the leading face less the trailing face, "
+        "sphbc.analysis.moving.surface_drag; the viscous part from the loads); the means, "
+        "and the surface mean over the reference's over t in [2.5, 8] s (after the "
+        "start-up's sound wave has come back from the box's far end); the viscous part's "
+        "means; the frequency of the largest peak of the spectrum of the loads' Cd less "
+        "the reference over [1.2, 8] s (a "
         "closed box rings at multiples of c0 / (2 L), L = 10 m) and the run's c0 [m/s]; "
         "the fluid's mean density over the window's snapshots, rho / rho0 - 1 in %; "
         "most particles outside a wall in any snapshot and the deepest (in dx); "

@@ -158,6 +158,37 @@ def piston_metrics(ds):
 SQUARE_REFERENCE = "spheric_test6_moving_square_Re100.csv"
 
 
+def face_probes(ds, prefix):
+    """The probes ``prefix0``, ``prefix1``, ... of the run in order of their index ([] when
+    it has none)."""
+    names = [str(n) for n in ds["probe"].values]
+    found = sorted((int(n[len(prefix):]), n) for n in names
+                   if n.startswith(prefix) and n[len(prefix):].isdigit())
+    return [n for _, n in found]
+
+
+def surface_drag(ds):
+    """The moving square's pressure drag coefficient from its surface: (1 / (0.5 rho0 U^2
+    D)) times the integral over y of the probed pressure on the leading face (probes
+    ``lead*``) less that on the trailing face (``trail*``), by the trapezoidal rule over
+    the probes' y at t = 0 (the square moves along x), at each probe time.  The faces
+    parallel to the motion carry no x pressure force.  A uniform pressure adds the same to
+    both faces and so nothing to this Cd, as in the continuum; the pair sums' load picks up
+    a uniform pressure times a discrete residual (docs/physics.md, Loads on a body).  None
+    when the run has no face probes."""
+    lead, trail = face_probes(ds, "lead"), face_probes(ds, "trail")
+    if len(lead) < 2 or len(trail) < 2:
+        return None
+    rho0, U, D = float(ds.attrs["rho0"]), float(ds.attrs["U_ref"]), float(ds.attrs["L_ref"])
+    y = ds["probe_y"].values
+    names = [str(n) for n in ds["probe"].values]
+
+    def integral(face):
+        cols = [names.index(n) for n in face]
+        return np.trapezoid(ds["probe_p"].values[:, cols], y[cols], axis=1)
+    return (integral(lead) - integral(trail)) / (0.5 * rho0 * U * U * D)
+
+
 def square_drag(ds, t0=1.2, t1=8.0, body="square"):
     """The moving square's drag against SPHERIC 6's reference: Cd(t) = -F_x / (0.5 rho0 U^2
     D) from the loads on ``body`` (pressure and viscous parts), the reference Cd_p + Cd_v
@@ -166,8 +197,10 @@ def square_drag(ds, t0=1.2, t1=8.0, body="square"):
     means ("viscous_mean", "ref_viscous_mean"), the amplitude spectrum of the difference
     there ("freqs" [Hz], "amplitude", Hann window, the mean removed) and the frequency of its
     largest peak ("peak_hz": a closed box's acoustic modes show at multiples of
-    c0 / (2 L)), and the series ("t", "cd", "cd_ref").  Raises ValueError when the
-    reference series is absent."""
+    c0 / (2 L)), and the series ("t", "cd", "cd_ref").  With face probes, also Cd with its
+    pressure part from the surface (:func:`surface_drag`) and its viscous part from the
+    loads: "surface_rms_over_mean", "surface_mean" and the series "cd_surface".  Raises
+    ValueError when the reference series is absent."""
     from ..reference import read_reference, reference_path
     path = reference_path(SQUARE_REFERENCE)
     if path is None:
@@ -186,7 +219,15 @@ def square_drag(ds, t0=1.2, t1=8.0, body="square"):
     amplitude = np.abs(np.fft.rfft((diff - diff.mean()) * np.hanning(diff.size))) \
         * 2.0 / diff.size
     freqs = np.fft.rfftfreq(diff.size, float(np.median(np.diff(t[sel]))))
-    return {"rms_over_mean": float(np.sqrt(np.mean(diff ** 2)) / ref_mean),
+    out = {}
+    surface = surface_drag(ds)
+    if surface is not None:  # the pressure part from the faces, the viscous from the sums
+        cd_s = surface - ds["load_fx_viscous"].sel(body=body).values / (0.5 * rho0 * U * U * D)
+        ok = sel & np.isfinite(cd_s)
+        out = {"surface_rms_over_mean": float(np.sqrt(np.mean((cd_s[ok] - cd_ref[ok]) ** 2))
+                                              / float(np.mean(cd_ref[ok]))),
+               "surface_mean": float(np.mean(cd_s[ok])), "cd_surface": cd_s}
+    return {**out, "rms_over_mean": float(np.sqrt(np.mean(diff ** 2)) / ref_mean),
             "mean": float(np.mean(cd[sel])), "ref_mean": ref_mean,
             "viscous_mean": float(np.mean(viscous)),
             "ref_viscous_mean": float(np.mean(np.interp(t[sel], ref["t"], ref["Cd_v"]))),

@@ -81,25 +81,30 @@ def animation(ds, path, vmax=1.0, box=None, size=2.0, fps=10):
 
 
 def drag_figure(runs, path, t0=1.2, t1=8.0):
-    """The moving square's Cd(t) of each run ({label: dataset}) against SPHERIC 6's reference
-    (top), and the amplitude spectrum of each run's difference from it over [t0, t1]
-    (bottom: a closed box's acoustic modes are peaks that move with c0); saved to ``path``."""
+    """The moving square's Cd(t) of each run ({label: dataset}) against SPHERIC 6's reference:
+    from the loads (top) and, for runs with face probes, with the pressure part from the
+    surface (middle); the amplitude spectrum of each run's load Cd less the reference over
+    [t0, t1] (bottom: a closed box's acoustic modes are peaks that move with c0); saved to
+    ``path``."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from .moving import square_drag
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9.0, 7.0))
+    fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(9.0, 10.0))
     ref = None
     for label, ds in runs.items():
         d = square_drag(ds, t0, t1)
         top.plot(d["t"], d["cd"], lw=0.7, label=label)
+        if "cd_surface" in d:
+            middle.plot(d["t"], d["cd_surface"], lw=0.7, label=label)
         ref = (d["t"], d["cd_ref"]) if ref is None else ref
         bottom.semilogx(d["freqs"], d["amplitude"], lw=0.7, label=label)
-    if ref is not None:
-        top.plot(*ref, "k-", lw=1.5, label="reference (FDM)")
-    top.set(xlabel="t [s]", ylabel="Cd", ylim=(0.0, 6.0))
-    top.legend(fontsize=7)
-    bottom.set(xlabel=f"frequency [Hz] of Cd - reference over [{t0:g}, {t1:g}] s",
+    for ax, what in ((top, "Cd from the loads"), (middle, "Cd, pressure part from the faces")):
+        if ref is not None:
+            ax.plot(*ref, "k-", lw=1.5, label="reference (FDM)")
+        ax.set(xlabel="t [s]", ylabel=what, ylim=(0.0, 6.0))
+        ax.legend(fontsize=7)
+    bottom.set(xlabel=f"frequency [Hz] of Cd (loads) - reference over [{t0:g}, {t1:g}] s",
                ylabel="amplitude")
     bottom.set_xlim(0.1, 50.0)
     fig.tight_layout()

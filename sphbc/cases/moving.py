@@ -35,7 +35,13 @@ registered in :data:`sphbc.cases.builtin.CASES`.
   with its own velocity and acceleration columns: 0 to U = 1 m/s by t ~ 1.2 s), g = 0,
   nu = U D / Re; numerics as the shear flows' (alpha 0, c0 = 10 U, the cubic spline).  The
   drag coefficient Cd = -F_x / (0.5 rho0 U^2 D) from the loads on the square
-  (:mod:`sphbc.core.loads`) against ``spheric_test6_moving_square_Re100.csv``.
+  (:mod:`sphbc.core.loads`) against ``spheric_test6_moving_square_Re100.csv``.  Probes
+  ``lead0``, ``lead1``, ... and ``trail0``, ... ride with the square on the faces it moves
+  towards (x = 2 at t = 0) and away from (x = 1), ``face_points`` of each evenly from
+  y = 2 to 3, corners included.  They give the pressure drag also as the integral of the
+  probed pressure over those faces (:func:`sphbc.analysis.moving.surface_drag`), which a
+  uniform pressure leaves unchanged, as it leaves the continuum's force; the pair sums'
+  load does not (docs/physics.md, Loads on a body).
 * ``sloshing``: SPHERIC benchmark 10's tank (900 x 508 mm, 93 mm of water) rolled about the
   bottom centre at the lateral-impact period 0.85 T1 = 1.6295 s.  The measured roll-angle
   series is not in the reference data, so the roll is harmonic with amplitude
@@ -51,6 +57,8 @@ registered in :data:`sphbc.cases.builtin.CASES`.
   (studies/moving/).
 """
 import math
+
+import numpy as np
 
 from ..contract.params import Param
 from ..core.constants import G
@@ -169,6 +177,8 @@ MOVING_SQUARE = {
     "Re": Param(100.0, "Reynolds number U D / nu (the benchmark's reference: 100)", **POSITIVE),
     "t_end": Param(8.0, "end time [s] (= t U / D; the reference series ends at 8)",
                    **POSITIVE),
+    "face_points": Param(21, "probes on each of the square's leading and trailing faces "
+                         "(the surface pressure drag)", low=2, high=201),
 }
 SQUARE_MOTION = "spheric_test6_moving_square_motion.csv"  # the benchmark's motion series
 
@@ -185,11 +195,15 @@ def _moving_square(p):
     square = geometry.rectangle(1.0, 2.0, 2.0, 3.0, name="square")
     square.motion = RigidMotion(x=along, centre=(1.5, 2.5))
     probes = {"front": (1.0, 2.5), "back": (2.0, 2.5)}
+    n = int(p["face_points"])
+    for k, y in enumerate(np.linspace(2.0, 3.0, n)):
+        probes[f"lead{k}"] = (2.0, float(y))
+        probes[f"trail{k}"] = (1.0, float(y))
     nu = 1.0 * D / p["Re"]
     case = Case("moving-square", p, D, L, W, [geometry.box(L, W), square],
                 [(0.0, 0.0, L, W)], probes, t_end=p["t_end"], g=0.0, U_ref=1.0, L_ref=D,
                 slip="no-slip", obstacles=[square.points.copy()], dt_out=0.5,
-                probe_walls={"front": "square", "back": "square"}, loads=("square",),
+                probe_walls={name: "square" for name in probes}, loads=("square",),
                 numerics={"nu": nu, "alpha": 0.0, "c0_factor": 10.0, "kernel": "cubic",
                           "probe_dt": 0.01})
     return case
