@@ -6,8 +6,11 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sphbc.analysis.moving import face_probes, surface_drag
+from conftest import needs_reference
+from sphbc import api
+from sphbc.analysis.moving import SQUARE_REFERENCE, face_probes, square_drag, surface_drag
 from sphbc.cases.builtin import build_case
+from sphbc.cases.moving import SQUARE_MOTION
 from sphbc.errors import ConfigError
 
 
@@ -60,6 +63,7 @@ def test_no_face_probes_no_surface_drag():
 
 
 def test_the_moving_square_case_has_face_probes_that_ride_with_it():
+    needs_reference(SQUARE_MOTION)
     case = build_case("moving-square", {"face_points": 5})
     for face, x in (("lead", 2.0), ("trail", 1.0)):  # the square spans 1 <= x <= 2 at t = 0
         pts = [case.probes[f"{face}{k}"] for k in range(5)]
@@ -69,3 +73,19 @@ def test_the_moving_square_case_has_face_probes_that_ride_with_it():
     assert "lead5" not in case.probes
     with pytest.raises(ConfigError, match="face_points"):
         build_case("moving-square", {"face_points": 1})
+
+
+@pytest.mark.slow
+def test_the_faces_read_the_start_up_drag_of_the_reference():
+    """The start-up's drag (t in [0.3, 0.7] s, the added mass of the accelerating square:
+    a mean Cd of 6.58 in the reference) from the face probes riding with the square, adami
+    at D/dx 16 with c0 = 20 U and shifting (the study's settings): within 5 % of the
+    reference's mean (it was 2 % below when this test was written, and closer at D/dx
+    20)."""
+    needs_reference(SQUARE_MOTION)
+    needs_reference(SQUARE_REFERENCE)
+    ds = api.run("moving-square", scheme="adami", resolution=16, t_end=0.8, progress=False,
+                 settings={"c0_factor": 20.0, "shifting": 4.0})
+    d = square_drag(ds, 0.3, 0.7)
+    assert d["ref_mean"] == pytest.approx(6.577, abs=1e-3)
+    assert abs(d["surface_mean"] / d["ref_mean"] - 1.0) < 0.05, d["surface_mean"]
