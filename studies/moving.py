@@ -344,11 +344,33 @@ WRITERS = {"tank": write_tank, "piston": write_piston, "square": write_square,
            "sloshing": write_sloshing}  # each case kind's table
 
 
-def tables_only():
-    """Rewrite the four tables, their figures and the headline from the runs in
-    studies/out/moving (the long runs included), running nothing."""
+def rows_from_page(kind):
+    """The rows of ``kind``'s table as its page prints them (numbers read back as numbers,
+    "-" as NaN): what the headline needs of a case whose runs are not here."""
+    rows = []
+    for line in (FOLDER / f"{kind}.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if not line.startswith("|") or cells[0] == "scheme" or set(cells[0]) <= {"-"}:
+            continue
+        row = [cells[0], int(cells[1])]
+        for c in cells[2:]:
+            try:
+                row.append(math.nan if c == "-" else float(c))
+            except ValueError:
+                row.append(c)
+        rows.append(row)
+    return rows
+
+
+def tables_only(only=None):
+    """Rewrite the tables and figures from the runs in studies/out/moving (the long runs
+    included), running nothing: every case's, or ``only`` that one's, the others' rows read
+    back from their pages for the headline."""
     rows = {}
     for kind in ("tank", "piston", "square", "sloshing"):
+        if only not in (None, kind):
+            rows[kind] = rows_from_page(kind)
+            continue
         runs = run_all(configs(kind, True), None, True, set())
         rows[kind] = WRITERS[kind](runs)
         figures(runs, kind)
@@ -370,11 +392,12 @@ def main(argv=None):
                         "every run in studies/out/moving)")
     parser.add_argument("--tables", action="store_true",
                         help="rewrite the tables and figures from the runs there, running "
-                        "nothing")
+                        "nothing (with --only, that case's; the headline reads the others' "
+                        "pages)")
     args = parser.parse_args(argv)
     FOLDER.mkdir(exist_ok=True)
     if args.tables:
-        return tables_only()
+        return tables_only(args.only)
     kinds = [args.only] if args.only else ["tank", "piston", "square", "sloshing"]
     rows = {}
     for kind in kinds:
