@@ -108,6 +108,10 @@ def run_all(todo_configs, workers, reuse, schemes=None):
     """Run the configs (of ``schemes``, default all) not finished in studies/out/moving
     (with ``reuse``; one cut short goes on from its checkpoint); {name: (path or None,
     refusal)} of every config with a file."""
+    # the costliest first (particles x steps ~ resolution^2 x c0), so the longest run does
+    # not start last on a worker of its own
+    todo_configs = sorted(todo_configs, key=lambda nc: -nc[1]["resolution"] ** 2 * nc[1].get(
+        "settings", {}).get("c0_factor", 10.0))
     return study_common.run_all(todo_configs, OUT, workers, reuse, schemes, resume=True)
 
 
@@ -243,16 +247,19 @@ def square_measure(ds, label, res, runs):
         late_ratio = late.get("surface_mean", math.nan) / late["ref_mean"]
         return (1.2, 8.0), [d["rms_over_mean"], d["mean"],
                             d.get("surface_rms_over_mean", math.nan),
-                            d.get("surface_mean", math.nan), late_ratio, d["ref_mean"],
+                            d.get("surface_mean", math.nan),
+                            late.get("surface_rms_over_mean", math.nan), late_ratio,
+                            d["ref_mean"],
                             d["viscous_mean"], d["ref_viscous_mean"], d["peak_hz"],
                             float(ds.attrs["c0"]), creep]
     except (ValueError, KeyError):
-        return (1.2, 8.0), [math.nan] * 11
+        return (1.2, 8.0), [math.nan] * 12
 
 
 def write_square(runs):
     header = ["scheme", "D/dx", "Cd RMS / mean", "Cd mean", "surface Cd RMS / mean",
-              "surface Cd mean", "surface / reference after 2.5 s", "reference mean",
+              "surface Cd mean", "surface RMS / mean after 2.5 s",
+              "surface / reference after 2.5 s", "reference mean",
               "Cd_v mean", "reference Cd_v", "noise peak Hz", "c0", "mean rho %"] + COMMON
     return write_page(
         "square", "Moving square (SPHERIC 6, Re 100): drag against the reference",
@@ -260,9 +267,10 @@ def write_square(runs):
         "parts); its RMS difference from the reference (Cd_p + Cd_v) over t in [1.2, 8] s over "
         "the reference's mean there; the same with the pressure part from the surface "
         "(the probed pressure integrated over the leading face less the trailing face, "
-        "sphbc.analysis.moving.surface_drag; the viscous part from the loads); the means, "
-        "and the surface mean over the reference's over t in [2.5, 8] s (after the "
-        "start-up's sound wave has come back from the box's far end); the viscous part's "
+        "sphbc.analysis.moving.surface_drag; the viscous part from the loads); the means; "
+        "over t in [2.5, 8] s (after the start-up's sound wave has come back from the box's "
+        "far end) the surface RMS over the reference's mean and the surface mean over the "
+        "reference's; the viscous part's "
         "means; the frequency of the largest peak of the spectrum of the loads' Cd less "
         "the reference over [1.2, 8] s (a "
         "closed box rings at multiples of c0 / (2 L), L = 10 m) and the run's c0 [m/s]; "
