@@ -317,8 +317,13 @@ def figures(runs, kind):
                      size=3.0 if kind == "sloshing" else 2.0)
     if kind == "square" and "adami" in chosen:
         animation(chosen["adami"], FOLDER / "square-adami.gif", vmax=vmax, box=box)
-        done = {n[len("square-"):]: open_run(path) for n, (path, _) in runs.items()
-                if n.startswith("square-adami") and "pb-" not in n and path is not None}
+        # adami's runs at the finest resolution run (D/dx 40 with --square-40), so that
+        # each line can be read
+        adami = {n: path for n, (path, _) in runs.items()
+                 if n.startswith("square-adami") and "pb-" not in n and path is not None}
+        finest = max(split(n)[1] for n in adami)
+        done = {n[len("square-"):]: open_run(path) for n, path in adami.items()
+                if split(n)[1] == finest}
         drag_figure({n: ds for n, ds in done.items() if ds.attrs["status"] == "completed"},
                     FOLDER / "square-drag.png")
 
