@@ -360,19 +360,15 @@ WRITERS = {"tank": write_tank, "piston": write_piston, "square": write_square,
 def rows_from_page(kind):
     """The rows of ``kind``'s table as its page prints them (numbers read back as numbers,
     "-" as NaN): what the headline needs of a case whose runs are not here."""
-    rows = []
-    for line in (FOLDER / f"{kind}.md").read_text().splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if not line.startswith("|") or cells[0] == "scheme" or set(cells[0]) <= {"-"}:
-            continue
-        row = [cells[0], int(cells[1])]
-        for c in cells[2:]:
-            try:
-                row.append(math.nan if c == "-" else float(c))
-            except ValueError:
-                row.append(c)
-        rows.append(row)
-    return rows
+    from readmes import parse_tables
+
+    def value(cell):
+        try:
+            return math.nan if cell == "-" else float(cell)
+        except ValueError:
+            return cell
+    return [[cells[0], int(cells[1])] + [value(c) for c in cells[2:]]
+            for cells in parse_tables(FOLDER / f"{kind}.md")[0]["rows"]]
 
 
 def tables_only(only=None):

@@ -80,8 +80,7 @@ def test_the_faces_read_the_start_up_drag_of_the_reference():
     """The start-up's drag (t in [0.3, 0.7] s, the added mass of the accelerating square:
     a mean Cd of 6.58 in the reference) from the face probes riding with the square, adami
     at D/dx 16 with c0 = 20 U and shifting (the study's settings): within 5 % of the
-    reference's mean (it was 2 % below when this test was written, and closer at D/dx
-    20)."""
+    reference's mean."""
     needs_reference(SQUARE_MOTION)
     needs_reference(SQUARE_REFERENCE)
     ds = api.run("moving-square", scheme="adami", resolution=16, t_end=0.8, progress=False,
