@@ -278,18 +278,14 @@ def plot_cavity(runs):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from sphbc.analysis.shear import GHIA
+    from sphbc.analysis.shear import CENTRELINES, centreline, ghia_points
     from sphbc.io.runfile import open_run
-    from sphbc.reference import read_reference, reference_path
     for re_ in (100, 1000):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-        for comp, line, along, ax in (("u", "vertical", "probe_y", axes[0]),
-                                      ("v", "horizontal", "probe_x", axes[1])):
-            ref_path = reference_path(GHIA[comp])
-            if ref_path is not None:
-                ref = read_reference(ref_path)
-                ax.plot(ref["y" if comp == "u" else "x"], ref[f"Re{re_}"], "ks",
-                        label="Ghia et al. 1982")
+        for (comp, (line, _)), ax in zip(CENTRELINES.items(), axes):
+            points = ghia_points(comp, re_)
+            if points is not None:
+                ax.plot(*points, "ks", label="Ghia et al. 1982")
             for name, (path, _) in sorted(runs.items()):
                 if path is None or not name.startswith(f"cavity-Re{re_}-") \
                         or name.rsplit("-", 1)[0].split("-", 2)[2] not in SCHEMES:
@@ -297,12 +293,9 @@ def plot_cavity(runs):
                 ds = open_run(path)
                 if ds.attrs["status"] != "completed":
                     continue
-                t = ds.probe_time.values
-                sel = t >= t[-1] - 1.0 - 1e-9
-                names = [p for p in ds.probe.values if str(p).startswith(line + "[")]
-                pos = ds[along].sel(probe=names).values
-                ax.plot(pos, ds[f"probe_{comp}"].sel(probe=names).values[sel].mean(axis=0),
-                        "-", lw=0.9, label=name.split("-", 2)[2])
+                t_end = float(ds.probe_time.values[-1])
+                ax.plot(*centreline(ds, comp, t_end - 1.0, t_end), "-", lw=0.9,
+                        label=name.split("-", 2)[2])
             ax.set_xlabel("y" if comp == "u" else "x")
             ax.set_ylabel(comp)
             ax.set_title(f"cavity Re {re_}: {comp} on the {line} centreline")

@@ -24,11 +24,12 @@ def _run(case, scheme, resolution, t_end, cell_order, **settings):
     ("dambreak", "dbc", 12, 0.15, {}),
     ("dambreak", "adami", 12, 0.15, {"integrator": "leapfrog"}),
     ("poiseuille", "adami", 20, 2.0, {"nu": 0.01, "alpha": 0.0, "c0_factor": 10.0}),
+    ("cavity", "mdbc", 20, 1.0, {"Re": 1000.0, "shifting": 4.0, "integrator": "leapfrog"}),
 ])
 def test_a_run_in_cell_order_is_the_plain_run_to_round_off(case, scheme, resolution, t_end,
                                                           settings):
-    """Dam break (pc and leapfrog, whose rates are kept from step to step) and a periodic
-    channel: every snapshot field within 1e-9 of its scale of the plain run's, the file's
+    """Dam break (pc and leapfrog, whose rates are kept from step to step), a periodic
+    channel and the shifted cavity (studies/cavity_speed.py's fast setting): every snapshot field within 1e-9 of its scale of the plain run's, the file's
     particles in id order, while the run's own fluid ended permuted."""
     plain_sim, plain = _run(case, scheme, resolution, t_end, False, **settings)
     sim, ds = _run(case, scheme, resolution, t_end, True, **settings)

@@ -95,6 +95,34 @@ def channel_metrics(ds, time_index=-1):
     return out
 
 
+CENTRELINES = {"u": ("vertical", "probe_y"), "v": ("horizontal", "probe_x")}
+
+
+def centreline(ds, comp, t0, t1):
+    """(positions along the line, mean velocity) of the cavity's centreline probe line for
+    ``comp`` ("u": the vertical line, "v": the horizontal one), the samples in [t0, t1]
+    averaged, in the run's units."""
+    line, along = CENTRELINES[comp]
+    t = ds["probe_time"].values
+    sel = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    names = [p for p in ds["probe"].values if str(p).startswith(line + "[")]
+    return (ds[along].sel(probe=names).values,
+            ds[f"probe_{comp}"].sel(probe=names).values[sel].mean(axis=0))
+
+
+def ghia_points(comp, re):
+    """(stations, values) of Ghia et al.'s (1982) table for ``comp`` at Reynolds number
+    ``re``; None when the reference or that Re is absent."""
+    path = reference_path(GHIA[comp])
+    if path is None:
+        return None
+    ref = read_reference(path)
+    column = f"Re{int(round(re))}"
+    if column not in ref:
+        return None
+    return ref["x" if comp == "v" else "y"], ref[column]
+
+
 def ghia_rms(ds, t0, t1):
     """{u_rms, v_rms} of a cavity run against Ghia et al. (1982) at the run's Re (module
     docstring); the text of a missing reference where one is absent."""
@@ -102,26 +130,23 @@ def ghia_rms(ds, t0, t1):
     U = float(ds.attrs["U_ref"])
     L = float(ds.attrs.get("L_ref", ds.attrs["H"]))
     t = ds["probe_time"].values
-    sel = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    sampled = ((t >= t0 - 1e-9) & (t <= t1 + 1e-9)).any()
     out = {}
-    for comp, line, along in (("u", "vertical", "probe_y"), ("v", "horizontal", "probe_x")):
-        path = reference_path(GHIA[comp])
-        if path is None:
+    for comp in CENTRELINES:
+        if reference_path(GHIA[comp]) is None:
             out[f"ghia_{comp}_rms"] = reference_absent(GHIA[comp])
             continue
-        ref = read_reference(path)
-        column = f"Re{int(round(re))}"
-        if column not in ref or not sel.any():
+        points = ghia_points(comp, re)
+        if points is None or not sampled:
             out[f"ghia_{comp}_rms"] = math.nan
             continue
-        names = [p for p in ds["probe"].values if str(p).startswith(line + "[")]
-        pos = ds[along].sel(probe=names).values / L
-        mean = ds[f"probe_{comp}"].sel(probe=names).values[sel].mean(axis=0) / U
+        stations, values = points
+        pos, mean = centreline(ds, comp, t0, t1)
+        pos, mean = pos / L, mean / U
         order = np.argsort(pos)
-        stations = ref["x" if comp == "v" else "y"]
         keep = (stations > 0.0) & (stations < 1.0)
         got = np.interp(stations[keep], pos[order], mean[order])
-        out[f"ghia_{comp}_rms"] = float(np.sqrt(np.mean((got - ref[column][keep]) ** 2)))
+        out[f"ghia_{comp}_rms"] = float(np.sqrt(np.mean((got - values[keep]) ** 2)))
     return out
 
 

@@ -1,0 +1,203 @@
+"""The Re 1000 cavity's time to a solution (issue 36): faster settings against the
+run-to-run spread of its Ghia RMS.
+
+    python studies/cavity_speed.py [--workers 2] [--reuse] [--resume] [--only NAME[,NAME]]
+                                   [--tables]
+
+The case is `sphbc run cavity --set Re=1000` with mdbc walls, particle shifting
+(``shifting = 4``, Sun et al. 2017) and ``negative_pressure = clip-wall``: of the core's
+plain step only dbc and liu-shao reach t U / L = 25 at Re 1000 (studies/shear), far from
+Ghia.  With shifting mdbc reaches it close to Ghia, but with the core's default
+``clip-virtual`` a fluid particle in tension beside the lid's upstream corner is pulled
+through the lid by the wall particles and some ensemble members stop on the density
+guard; ``clip-wall`` (a wall never pulls) keeps them.  Each setting in SETTINGS runs
+
+* at 50 across as an ensemble (``sphbc compare --ensemble 4``: member 0 unperturbed, the
+  others' initial positions moved by up to 0.05 dx), its Ghia RMS against the reference
+  setting's spread; one run at a time on each core (``--workers``);
+* at 100 and 200 across (RUNS) once, unperturbed, timed to t U / L = 25: the reference
+  with one thread (beside another run), the fast setting at 200 across with both and
+  nothing else running.
+
+Runs go to studies/out/speed-cavity/<setting>-<resolution>; writes
+studies/speed/cavity.md and cavity-Re1000.png.  ``--only`` runs the named jobs (``leapfrog-50``, ``pc-200``) and
+rewrites the table from what is there.
+"""
+import argparse
+import math
+from pathlib import Path
+
+import study_common
+
+HERE = Path(__file__).resolve().parent
+OUT = HERE / "out" / "speed-cavity"
+TARGET = HERE / "speed" / "cavity.md"
+SCHEME = "mdbc"
+CASE_SETTINGS = {"Re": 1000.0, "shifting": 4.0, "negative_pressure": "clip-wall"}
+# name: the settings over the case's (the first is the reference)
+SETTINGS = {"pc": {},
+            "leapfrog": {"integrator": "leapfrog"},
+            "fast": {"integrator": "leapfrog", "precision": "mixed", "cell_order": True}}
+SETTINGS["fast-cfl0.4"] = {**SETTINGS["fast"], "cfl": 0.4}
+SETTINGS["fast-c0-7"] = {**SETTINGS["fast"], "c0_factor": 7.0}
+SETTINGS["fast-cfl0.4-c0-7"] = {**SETTINGS["fast-cfl0.4"], "c0_factor": 7.0}
+MEMBERS = 4
+# single unperturbed runs: (setting, across, threads)
+FAST = "fast-cfl0.4-c0-7"  # the fastest setting no worse than pc's spread at 50 across
+RUNS = (("pc", 100, 1), (FAST, 100, 1), ("pc", 200, 1), (FAST, 200, 2))
+METRICS = ("ghia_u_rms", "ghia_v_rms")
+
+
+def jobs():
+    """[(name, setting, resolution, members, threads)]."""
+    out = [(f"{s}-50", s, 50, MEMBERS, 1) for s in SETTINGS]
+    return out + [(f"{s}-{r}", s, r, 1, t) for s, r, t in RUNS]
+
+
+def run(names, workers, reuse, resume=False):
+    from sphbc.runner.study import compare
+    for name, setting, res, members, threads in jobs():
+        if names is not None and name not in names:
+            continue
+        folder = OUT / name
+        if reuse and (folder / "metrics.csv").exists():
+            continue
+        config = {"resolution": res, "threads": threads,
+                  "settings": {**CASE_SETTINGS, **SETTINGS[setting]}}
+        if members > 1:
+            config["ensemble"] = members
+        if resume:
+            config["resume"] = True
+        compare("cavity", [SCHEME], folder, workers=workers if members > 1 else None,
+                **config)
+
+
+def _runs(folder):
+    """[(member, metrics row of the run file)] of a job's finished runs."""
+    import xarray as xr
+    from sphbc.analysis.shear import cavity_metrics
+    out = []
+    for path in sorted(folder.glob("cavity-*.nc")):
+        with xr.open_dataset(path) as ds:
+            a = dict(ds.attrs)
+            if a.get("status") != "completed":
+                out.append((path.stem, {"status": a.get("status")}))
+                continue
+            row = {**cavity_metrics(ds), "status": "completed",
+                   "steps": int(a["steps"]), "evaluations": int(a["rate_evaluations"]),
+                   "wall": float(a["wall_time_s"]), "threads": int(a["threads"])}
+        out.append((path.stem, row))
+    return out
+
+
+def _stats(values):
+    n = len(values)
+    if n == 0:
+        return math.nan, math.nan, math.nan, math.nan
+    mean = sum(values) / n
+    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else math.nan
+    return mean, std, min(values), max(values)
+
+
+def table():
+    from study_common import fmt
+    ref = None
+    spread_rows, run_rows = [], []
+    for name, setting, res, members, _ in jobs():
+        runs = [r for _, r in _runs(OUT / name)]
+        done = [r for r in runs if r.get("status") == "completed"]
+        if members > 1:
+            cells = [setting, res, f"{len(done)} / {members}"]
+            stats = {m: _stats([r[m] for r in done]) for m in METRICS}
+            if ref is None:
+                ref = stats
+            inside, no_worse = [], []
+            for m in METRICS:
+                mean, std, lo, hi = stats[m]
+                shift = (mean - ref[m][0]) / ref[m][1]
+                inside.append(ref[m][2] <= mean <= ref[m][3])
+                no_worse.append(mean <= ref[m][3])
+                cells += [f"{fmt(mean)} +- {fmt(std, 2)} [{fmt(lo)}, {fmt(hi)}]", fmt(shift, 3)]
+            verdict = (lambda ok: "-" if not done else ("yes" if all(ok) else "no"))
+            cells += [verdict(inside), verdict(no_worse),
+                      fmt(_stats([r["wall"] for r in done])[0])]
+            spread_rows.append(cells)
+        for r in runs:
+            if members > 1 and r is not runs[0]:
+                continue  # the timing columns: the unperturbed member
+            run_rows.append([setting, res, r.get("status"),
+                             *(r.get(m, math.nan) for m in METRICS),
+                             r.get("steps", "-"), r.get("evaluations", "-"),
+                             r.get("wall", math.nan), r.get("threads", "-")])
+    lines = ["# The Re 1000 cavity: faster settings against the spread", "",
+             "`python studies/cavity_speed.py`: mdbc walls, particle shifting (A = 4), "
+             "Ghia's centreline RMS over t U / L in [24, 25] (of the lid speed).", "",
+             "Ensembles at 50 across (member 0 unperturbed, the others moved by up to "
+             "0.05 dx): mean +- standard deviation [min, max] over the completed members; "
+             "\"shift / std\": the mean less the reference setting's (pc's) over its "
+             "standard deviation; \"inside\": both means within pc's range [min, max]; "
+             "\"no worse\": both at most pc's max; wall: the members' mean, one thread "
+             "each, beside another run.", "",
+             *study_common.table(["setting", "across", "completed", "ghia u", "u shift / std",
+                                  "ghia v", "v shift / std", "inside", "no worse",
+                                  "wall [s]"], spread_rows),
+             "", "Each setting's unperturbed run, timed to t U / L = 25:", "",
+             *study_common.table(["setting", "across", "status", "ghia u", "ghia v",
+                                  "steps", "evaluations", "wall [s]", "threads"],
+                                 run_rows)]
+    TARGET.parent.mkdir(exist_ok=True)
+    TARGET.write_text("\n".join(lines) + "\n")
+    print(TARGET.read_text())
+
+
+def plot():
+    """speed/cavity-Re1000.png: the unperturbed runs' centreline velocities (mean over the
+    last unit of t U / L) of pc and FAST at each resolution, against Ghia's."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+    from sphbc.analysis.shear import CENTRELINES, centreline, ghia_points
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for (comp, (line, _)), ax in zip(CENTRELINES.items(), axes):
+        points = ghia_points(comp, 1000)
+        if points is not None:
+            ax.plot(*points, "ks", ms=4, label="Ghia et al. 1982")
+        for name, setting, res, _, _ in jobs():
+            paths = sorted((OUT / name).glob("cavity-*.nc"))
+            if setting not in ("pc", FAST) or not paths:
+                continue
+            with xr.open_dataset(paths[0]) as ds:
+                if ds.attrs.get("status") != "completed":
+                    continue
+                t_end = float(ds.probe_time.values[-1])
+                ax.plot(*centreline(ds, comp, t_end - 1.0, t_end),
+                        "-" if setting == "pc" else "--", lw=0.9, label=f"{setting}, {res}")
+        ax.set_xlabel("y / L" if comp == "u" else "x / L")
+        ax.set_ylabel(f"{comp} / U")
+        ax.set_title(f"mdbc, Re 1000: {comp} on the {line} centreline")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(TARGET.with_name("cavity-Re1000.png"), dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--reuse", action="store_true")
+    parser.add_argument("--only", help="comma-separated job names (" +
+                        ", ".join(j[0] for j in jobs()) + ")")
+    parser.add_argument("--resume", action="store_true",
+                        help="go on with the runs cut short, from their checkpoints")
+    parser.add_argument("--tables", action="store_true", help="rewrite the table only")
+    args = parser.parse_args(argv)
+    if not args.tables:
+        run(set(args.only.split(",")) if args.only else None, args.workers, args.reuse,
+            args.resume)
+    table()
+    plot()
+
+
+if __name__ == "__main__":
+    main()
