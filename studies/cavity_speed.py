@@ -2,7 +2,7 @@
 run-to-run spread of its Ghia RMS.
 
     python studies/cavity_speed.py [--workers 2] [--reuse] [--resume] [--only NAME[,NAME]]
-                                   [--tables]
+                                   [--bench] [--tables]
 
 The case is `sphbc run cavity --set Re=1000` with mdbc walls, particle shifting
 (``shifting = 4``, Sun et al. 2017) and ``negative_pressure = clip-wall``: of the core's
@@ -99,6 +99,35 @@ def _stats(values):
     return mean, std, min(values), max(values)
 
 
+BENCH_ACROSS = 100
+
+
+def run_bench():
+    """``sphbc bench cavity`` (the flow at t U / L = 2.5, the fastest of 3 blocks of 50
+    steps, one thread) for pc and FAST at BENCH_ACROSS, each kept as OUT/bench-<setting>.json."""
+    import json
+    from sphbc.runner.bench import bench
+    OUT.mkdir(parents=True, exist_ok=True)
+    for setting in ("pc", FAST):
+        res = bench("cavity", SCHEME, BENCH_ACROSS, steps=50, threads=1,
+                    settings={**CASE_SETTINGS, **SETTINGS[setting]}, say=lambda *a: None)
+        (OUT / f"bench-{setting}.json").write_text(json.dumps(res))
+
+
+def bench_rows():
+    import json
+    rows = []
+    for setting in ("pc", FAST):
+        path = OUT / f"bench-{setting}.json"
+        if path.exists():
+            r = json.loads(path.read_text())
+            rows.append([setting, r["resolution"], r["threads"], r["ms_per_step"],
+                         r["evaluations_per_step"], r["list_rebuilds_per_step"],
+                         *(100 * r[k] for k in ("share_fluid_sums", "share_scheme_hooks",
+                                                "share_shifting", "share_other"))])
+    return rows
+
+
 def table():
     from study_common import fmt
     ref = None
@@ -144,7 +173,13 @@ def table():
              "", "Each setting's unperturbed run, timed to t U / L = 25:", "",
              *study_common.table(["setting", "across", "status", "ghia u", "ghia v",
                                   "steps", "evaluations", "wall [s]", "threads"],
-                                 run_rows)]
+                                 run_rows),
+             "", "The step in motion (`python studies/cavity_speed.py --bench`: sphbc bench "
+             "from the flow at t U / L = 2.5, the fastest of 3 blocks of 50 steps), its "
+             "shares in %:", "",
+             *study_common.table(["setting", "across", "threads", "ms/step",
+                                  "evaluations/step", "list rebuilds/step", "fluid sums",
+                                  "scheme hooks", "shifting", "other"], bench_rows())]
     TARGET.parent.mkdir(exist_ok=True)
     TARGET.write_text("\n".join(lines) + "\n")
     print(TARGET.read_text())
@@ -190,11 +225,15 @@ def main(argv=None):
                         ", ".join(j[0] for j in jobs()) + ")")
     parser.add_argument("--resume", action="store_true",
                         help="go on with the runs cut short, from their checkpoints")
+    parser.add_argument("--bench", action="store_true",
+                        help="also time the step of pc and the fast setting (sphbc bench)")
     parser.add_argument("--tables", action="store_true", help="rewrite the table only")
     args = parser.parse_args(argv)
     if not args.tables:
         run(set(args.only.split(",")) if args.only else None, args.workers, args.reuse,
             args.resume)
+        if args.bench:
+            run_bench()
     table()
     plot()
 

@@ -17,7 +17,7 @@ from sphbc.physics import fluid_rates
 KEYS = ("particle_evaluations_per_s", "particle_steps_per_s", "fluid_particles",
         "virtual_particles", "mean_fluid_neighbours", "evaluations_per_step",
         "list_rebuilds_per_step", "ms_per_step", "share_fluid_sums", "share_scheme_hooks",
-        "share_other", "peak_rss_mb", "bytes_per_particle", "threads", "threading_layer")
+        "share_shifting", "share_other", "peak_rss_mb", "bytes_per_particle", "threads", "threading_layer")
 
 
 def test_bench_reports_in_motion_and_reuses_its_start(tmp_path, monkeypatch, capsys):
@@ -33,10 +33,25 @@ def test_bench_reports_in_motion_and_reuses_its_start(tmp_path, monkeypatch, cap
     assert res["fluid_particles"] == 8 * 16 and res["virtual_particles"] > 0
     assert res["particle_evaluations_per_s"] > 0 and res["bare_loop_particle_evaluations_per_s"] > 0
     assert abs(res["share_fluid_sums"] + res["share_scheme_hooks"] + res["share_other"] - 1) < 1e-9
+    assert res["share_shifting"] == 0.0  # shifting is off
     assert "reaching t = 0.05 s untimed" in err
     assert len(list((tmp_path / "bench").glob("*.npz"))) == 1
     assert cli.main(args) == 0
     assert "read from" in capsys.readouterr().err
+
+
+def test_bench_times_the_shifting_sums_apart(tmp_path, monkeypatch, capsys):
+    """With particle shifting on, its sums are a share of their own, and the shares still
+    add up to the step."""
+    monkeypatch.setenv("SPHBC_CACHE_DIR", str(tmp_path))
+    assert cli.main(["bench", "cavity", "--scheme", "mdbc", "--resolution", "10", "--steps",
+                     "3", "--repeat", "1", "--set", "shifting=4", "--json"]) == 0
+    out = capsys.readouterr().out
+    res = json.loads(out.strip().splitlines()[-1])
+    assert res["share_shifting"] > 0
+    assert abs(res["share_fluid_sums"] + res["share_scheme_hooks"] + res["share_shifting"]
+               + res["share_other"] - 1) < 1e-9
+    assert "shifting" in out
 
 
 def test_refine_splits_each_particle_over_its_own_square():

@@ -8,8 +8,8 @@ or the skin), so that runs of different commits and integrators time the same pa
 ``sphbc_boundary_setup`` from the loaded fluid.
 
 Shares of the step: the fluid sums (``sphbc.physics`` rate kernel), the scheme's hooks
-(timed through pluggy's hook-call monitoring) and the rest (integration, EOS, grids,
-Python).  ``--bare`` also times the pair loop alone over a prebuilt neighbour list on
+(timed through pluggy's hook-call monitoring), particle shifting's sums (when on) and the
+rest (integration, EOS, grids, Python).  ``--bare`` also times the pair loop alone over a prebuilt neighbour list on
 the same particles, so "full step / bare loop" is measured in one run.
 Speed is measured here, never asserted in the tests.
 """
@@ -303,21 +303,27 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     _advance(sim, 2)  # compile anything left, settle the scheme's state
     hooks = HookTimer(sim.pm)
     sums = SumTimer(solver, _rate_kernel_name(solver))
-    blocks = []  # (wall, sums, hooks, evaluations, steps, rebuilds, t0_sim) per block
+    shift = SumTimer(solver, "shift_sums") if hasattr(solver, "shift_sums") else None
+    blocks = []  # (wall, sums, hooks, evaluations, steps, rebuilds, t0_sim, shift) per block
     try:
         for _ in range(repeat):
             ev0, st0, t_sim0 = sim.evaluations, sim.step_count, sim.t
             rb0 = sim.pairs.rebuilds
             sums.total = hooks.total = 0.0
+            if shift is not None:
+                shift.total = 0.0
             t0 = time.perf_counter()
             _advance(sim, steps)
             blocks.append((time.perf_counter() - t0, sums.total, hooks.total,
                            sim.evaluations - ev0, sim.step_count - st0,
-                           sim.pairs.rebuilds - rb0, sim.t - t_sim0))
+                           sim.pairs.rebuilds - rb0, sim.t - t_sim0,
+                           0.0 if shift is None else shift.total))
     finally:
         sums.restore()
+        if shift is not None:
+            shift.restore()
     # the fastest block: the machine's other load only ever slows a block down
-    wall, sum_t, hook_t, ev, st, rebuilt, simulated = min(blocks)
+    wall, sum_t, hook_t, ev, st, rebuilt, simulated, shift_t = min(blocks)
     n = sim.fluid.n
     nf, nv = mean_neighbours(sim)
     res = {
@@ -332,7 +338,8 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
         "simulated_s_per_wall_s": None,  # set below
         "share_fluid_sums": sum_t / wall,
         "share_scheme_hooks": hook_t / wall,
-        "share_other": 1.0 - (sum_t + hook_t) / wall,
+        "share_shifting": shift_t / wall,
+        "share_other": 1.0 - (sum_t + hook_t + shift_t) / wall,
         "peak_rss_mb": round(_rss_mb(), 1),
         "bytes_per_particle": round((_rss_mb() - rss0) * 2 ** 20 / max(n + sim.virtual.n, 1)),
         "threads": numba.get_num_threads(), "threading_layer": numba.threading_layer(),
@@ -371,7 +378,9 @@ def report(res):
         f"particle-evaluations/s {res['particle_evaluations_per_s']:.3g}, particle-steps/s "
         f"{res['particle_steps_per_s']:.3g}",
         f"share of the step: fluid sums {100 * res['share_fluid_sums']:.0f} %, scheme hooks "
-        f"{100 * res['share_scheme_hooks']:.0f} %, other {100 * res['share_other']:.0f} %",
+        f"{100 * res['share_scheme_hooks']:.0f} %, "
+        + (f"shifting {100 * res['share_shifting']:.0f} %, " if res.get("share_shifting") else "")
+        + f"other {100 * res['share_other']:.0f} %",
         f"peak memory {res['peak_rss_mb']:.0f} MB, {res['bytes_per_particle']} bytes/particle "
         "above the interpreter",
     ]
