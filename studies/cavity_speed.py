@@ -19,9 +19,10 @@ guard; ``clip-wall`` (a wall never pulls) keeps them.  Each setting in SETTINGS 
   with one thread (beside another run), the fast setting at 200 across with both and
   nothing else running.
 
-Runs go to studies/out/speed-cavity/<setting>-<resolution>; writes
-studies/speed/cavity.md and cavity-Re1000.png.  ``--only`` runs the named jobs (``leapfrog-50``, ``pc-200``) and
-rewrites the table from what is there.
+Runs go to studies/out/speed-cavity/<setting>-<resolution>; writes studies/speed/cavity.md
+and cavity-Re1000.png.  ``--only`` runs the named jobs (``leapfrog-50``, ``pc-200``) and
+rewrites the tables from what is there; ``--bench`` also times the step of pc and FAST
+(``sphbc bench``), its shares of the fluid sums, the scheme's hooks and the shifting.
 """
 import argparse
 import math
@@ -42,8 +43,8 @@ SETTINGS["fast-cfl0.4"] = {**SETTINGS["fast"], "cfl": 0.4}
 SETTINGS["fast-c0-7"] = {**SETTINGS["fast"], "c0_factor": 7.0}
 SETTINGS["fast-cfl0.4-c0-7"] = {**SETTINGS["fast-cfl0.4"], "c0_factor": 7.0}
 MEMBERS = 4
-# single unperturbed runs: (setting, across, threads)
 FAST = "fast-cfl0.4-c0-7"  # the fastest setting no worse than pc's spread at 50 across
+# single unperturbed runs: (setting, across, threads)
 RUNS = (("pc", 100, 1), (FAST, 100, 1), ("pc", 200, 1), (FAST, 200, 2))
 METRICS = ("ghia_u_rms", "ghia_v_rms")
 
