@@ -74,7 +74,7 @@ def run(names, workers, reuse, resume=False):
 
 
 def _runs(folder):
-    """[(member, metrics row of the run file)] of a job's finished runs."""
+    """The metrics rows of a job's run files, member 0 first."""
     import xarray as xr
     from sphbc.analysis.shear import cavity_metrics
     out = []
@@ -82,22 +82,18 @@ def _runs(folder):
         with xr.open_dataset(path) as ds:
             a = dict(ds.attrs)
             if a.get("status") != "completed":
-                out.append((path.stem, {"status": a.get("status")}))
+                out.append({"status": a.get("status")})
                 continue
             row = {**cavity_metrics(ds), "status": "completed",
                    "steps": int(a["steps"]), "evaluations": int(a["rate_evaluations"]),
                    "wall": float(a["wall_time_s"]), "threads": int(a["threads"])}
-        out.append((path.stem, row))
+        out.append(row)
     return out
 
 
-def _stats(values):
-    n = len(values)
-    if n == 0:
-        return math.nan, math.nan, math.nan, math.nan
-    mean = sum(values) / n
-    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else math.nan
-    return mean, std, min(values), max(values)
+def _stat(stats, metric, key):
+    """A metric's ``key`` ("mean", "std", "min", "max") in a statistics row; NaN if absent."""
+    return stats.get(f"{metric}_{key}", math.nan)
 
 
 BENCH_ACROSS = 100
@@ -130,27 +126,28 @@ def bench_rows():
 
 
 def table():
+    from sphbc.analysis.ensemble import statistics
     from study_common import fmt
     ref = None
     spread_rows, run_rows = [], []
     for name, setting, res, members, _ in jobs():
-        runs = [r for _, r in _runs(OUT / name)]
-        done = [r for r in runs if r.get("status") == "completed"]
+        runs = _runs(OUT / name)
         if members > 1:
-            cells = [setting, res, f"{len(done)} / {members}"]
-            stats = {m: _stats([r[m] for r in done]) for m in METRICS}
+            stats = statistics([dict(r, scheme=SCHEME) for r in runs]
+                               or [{"scheme": SCHEME}])[0]
             if ref is None:
-                ref = stats
+                ref = stats  # the first setting's: pc's
+            cells = [setting, res, f"{stats['completed']} / {members}"]
             inside, no_worse = [], []
             for m in METRICS:
-                mean, std, lo, hi = stats[m]
-                shift = (mean - ref[m][0]) / ref[m][1]
-                inside.append(ref[m][2] <= mean <= ref[m][3])
-                no_worse.append(mean <= ref[m][3])
-                cells += [f"{fmt(mean)} +- {fmt(std, 2)} [{fmt(lo)}, {fmt(hi)}]", fmt(shift, 3)]
-            verdict = (lambda ok: "-" if not done else ("yes" if all(ok) else "no"))
-            cells += [verdict(inside), verdict(no_worse),
-                      fmt(_stats([r["wall"] for r in done])[0])]
+                mean, std, lo, hi = (_stat(stats, m, k) for k in ("mean", "std", "min", "max"))
+                inside.append(_stat(ref, m, "min") <= mean <= _stat(ref, m, "max"))
+                no_worse.append(mean <= _stat(ref, m, "max"))
+                cells += [f"{fmt(mean)} +- {fmt(std, 2)} [{fmt(lo)}, {fmt(hi)}]",
+                          fmt((mean - _stat(ref, m, "mean")) / _stat(ref, m, "std"), 3)]
+            verdict = (lambda ok: "-" if not stats["completed"] else
+                       ("yes" if all(ok) else "no"))
+            cells += [verdict(inside), verdict(no_worse), fmt(_stat(stats, "wall", "mean"))]
             spread_rows.append(cells)
         for r in runs:
             if members > 1 and r is not runs[0]:

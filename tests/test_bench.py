@@ -17,7 +17,8 @@ from sphbc.physics import fluid_rates
 KEYS = ("particle_evaluations_per_s", "particle_steps_per_s", "fluid_particles",
         "virtual_particles", "mean_fluid_neighbours", "evaluations_per_step",
         "list_rebuilds_per_step", "ms_per_step", "share_fluid_sums", "share_scheme_hooks",
-        "share_shifting", "share_other", "peak_rss_mb", "bytes_per_particle", "threads", "threading_layer")
+        "share_shifting", "share_other", "peak_rss_mb", "bytes_per_particle", "threads",
+        "threading_layer")
 
 
 def test_bench_reports_in_motion_and_reuses_its_start(tmp_path, monkeypatch, capsys):

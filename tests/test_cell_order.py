@@ -29,8 +29,9 @@ def _run(case, scheme, resolution, t_end, cell_order, **settings):
 def test_a_run_in_cell_order_is_the_plain_run_to_round_off(case, scheme, resolution, t_end,
                                                           settings):
     """Dam break (pc and leapfrog, whose rates are kept from step to step), a periodic
-    channel and the shifted cavity (studies/cavity_speed.py's fast setting): every snapshot field within 1e-9 of its scale of the plain run's, the file's
-    particles in id order, while the run's own fluid ended permuted."""
+    channel and the shifted cavity (studies/cavity_speed.py's fast setting): every snapshot
+    field within 1e-9 of its scale of the plain run's, the file's particles in id order,
+    while the run's own fluid ended permuted."""
     plain_sim, plain = _run(case, scheme, resolution, t_end, False, **settings)
     sim, ds = _run(case, scheme, resolution, t_end, True, **settings)
     assert sim.step_count == plain_sim.step_count

@@ -9,8 +9,9 @@ or the skin), so that runs of different commits and integrators time the same pa
 
 Shares of the step: the fluid sums (``sphbc.physics`` rate kernel), the scheme's hooks
 (timed through pluggy's hook-call monitoring), particle shifting's sums (when on) and the
-rest (integration, EOS, grids, Python).  ``--bare`` also times the pair loop alone over a prebuilt neighbour list on
-the same particles, so "full step / bare loop" is measured in one run.
+rest (integration, EOS, grids, Python).  ``--bare`` also times the pair loop alone over a
+prebuilt neighbour list on the same particles, so "full step / bare loop" is measured in
+one run.
 Speed is measured here, never asserted in the tests.
 """
 import argparse
@@ -174,7 +175,8 @@ class HookTimer:
 
 
 class SumTimer:
-    """Wraps the rate kernel that the solver calls, adding its wall time."""
+    """Wraps a function that the solver calls (the rate kernel, the shifting's sums),
+    adding its wall time."""
 
     def __init__(self, module, attr):
         self.module, self.attr = module, attr
@@ -303,25 +305,21 @@ def bench(case="dambreak", scheme="liu-shao", resolution=80, steps=100, threads=
     _advance(sim, 2)  # compile anything left, settle the scheme's state
     hooks = HookTimer(sim.pm)
     sums = SumTimer(solver, _rate_kernel_name(solver))
-    shift = SumTimer(solver, "shift_sums") if hasattr(solver, "shift_sums") else None
+    shift = SumTimer(solver, "shift_sums")
     blocks = []  # (wall, sums, hooks, evaluations, steps, rebuilds, t0_sim, shift) per block
     try:
         for _ in range(repeat):
             ev0, st0, t_sim0 = sim.evaluations, sim.step_count, sim.t
             rb0 = sim.pairs.rebuilds
-            sums.total = hooks.total = 0.0
-            if shift is not None:
-                shift.total = 0.0
+            sums.total = hooks.total = shift.total = 0.0
             t0 = time.perf_counter()
             _advance(sim, steps)
             blocks.append((time.perf_counter() - t0, sums.total, hooks.total,
                            sim.evaluations - ev0, sim.step_count - st0,
-                           sim.pairs.rebuilds - rb0, sim.t - t_sim0,
-                           0.0 if shift is None else shift.total))
+                           sim.pairs.rebuilds - rb0, sim.t - t_sim0, shift.total))
     finally:
         sums.restore()
-        if shift is not None:
-            shift.restore()
+        shift.restore()
     # the fastest block: the machine's other load only ever slows a block down
     wall, sum_t, hook_t, ev, st, rebuilt, simulated, shift_t = min(blocks)
     n = sim.fluid.n
